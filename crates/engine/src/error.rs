@@ -1,0 +1,75 @@
+//! Typed errors of the engine.
+
+/// A scene that cannot be run, naming the key at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SceneError {
+    /// A value outside its allowed range.
+    #[error("{key} = {value} is out of range: allowed is {allowed}")]
+    OutOfRange {
+        /// Dotted key path, e.g. `collisions.restitution`.
+        key: String,
+        /// The value as given.
+        value: String,
+        /// The allowed range in words.
+        allowed: String,
+    },
+    /// A required key is missing.
+    #[error("missing key {key}")]
+    Missing {
+        /// Dotted key path.
+        key: String,
+    },
+    /// Keys that contradict each other.
+    #[error("{keys}: {message}")]
+    Conflict {
+        /// The keys involved.
+        keys: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl SceneError {
+    /// The first dotted key the error names (to point at its line).
+    pub fn key(&self) -> &str {
+        let s = match self {
+            SceneError::OutOfRange { key, .. } | SceneError::Missing { key } => key.as_str(),
+            SceneError::Conflict { keys, .. } => keys.as_str(),
+        };
+        s.split([',', ' ']).next().unwrap_or(s)
+    }
+}
+
+/// Anything that stops a simulation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EngineError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A state or checkpoint that does not fit the scene, or is corrupt.
+    #[error("state: {0}")]
+    State(String),
+    /// The initial configuration could not be made.
+    #[error("initial configuration: {0}")]
+    Placement(String),
+    /// Inelastic collapse: events pile up while time stands still.
+    #[error(
+        "inelastic collapse detected at t = {time}: {events} events advanced time by only {advance:e} tau \
+         (disks {a} and {b} were colliding); set collisions.tc (the TC model) to run this scene"
+    )]
+    Collapse {
+        /// Simulated time.
+        time: f64,
+        /// Events in the detection window.
+        events: u64,
+        /// Time advanced over the window.
+        advance: f64,
+        /// The last colliding pair.
+        a: u32,
+        /// The last colliding pair.
+        b: u32,
+    },
+    /// A value became non-finite or disks overlap (a bug: please report).
+    #[error("integrity check failed: {0}")]
+    Integrity(String),
+}

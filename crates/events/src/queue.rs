@@ -1,0 +1,20 @@
+//! The interface shared by every priority queue of timed entries.
+
+/// A min-priority queue of `(time, item)` entries. Equal times pop in the
+/// order they were pushed (first in, first out).
+pub trait EventQueue<T: Copy> {
+    /// Adds an entry. `time` must be finite (the queue may panic otherwise).
+    fn push(&mut self, time: f64, item: T);
+    /// Removes and returns the earliest entry.
+    fn pop(&mut self) -> Option<(f64, T)>;
+    /// The time of the earliest entry, without removing it.
+    fn peek_time(&mut self) -> Option<f64>;
+    /// Number of entries pending.
+    fn len(&self) -> usize;
+    /// True when nothing is pending.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Drops every entry (and resets the tie-break sequence).
+    fn clear(&mut self);
+}

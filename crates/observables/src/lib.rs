@@ -1,0 +1,3 @@
+//! Measurements of a running system.
+//!
+//! (Being written: see the observables issue.)

@@ -1,0 +1,14 @@
+//! edisks: event-driven molecular dynamics of inelastic hard disks.
+//!
+//! This facade crate owns nothing but names: it re-exports the workspace's
+//! layered crates so that tests, benches and downstream users write
+//! `edisks::engine::...` with one dependency. The layers, top to bottom:
+//! observables (measurements), engine (scene, state, event loop), and the
+//! kernels geometry (flights, contact times), events (calendar queue) and
+//! bath (wall rules). The command-line program lives in `crates/cli`.
+
+pub use edisks_bath as bath;
+pub use edisks_engine as engine;
+pub use edisks_events as events;
+pub use edisks_geometry as geometry;
+pub use edisks_observables as observables;
