@@ -10,8 +10,10 @@
 //! files: results come back as [`Estimate`]s and [`Table`]s that the CLI
 //! writes as JSON and CSV.
 
+mod accumulator;
 mod set;
 mod table;
 
+pub use accumulator::Accumulator;
 pub use set::{Observables, ObservablesError, ObservablesSpec};
 pub use table::{Estimate, Table};
