@@ -15,21 +15,28 @@ pub struct InelasticWall {
 impl InelasticWall {
     /// An inelastic wall; `restitution` must lie in [0, 1].
     pub fn new(restitution: f64) -> Result<Self, WallError> {
-        let _ = restitution;
-        todo!("bath helper")
+        Ok(Self {
+            restitution: WallError::unit_interval("restitution", restitution)?,
+        })
+    }
+    /// The coefficient of restitution.
+    pub fn restitution(&self) -> f64 {
+        self.restitution
     }
 }
 
 impl WallRule for SpecularWall {
     const RANDOM: bool = false;
-    fn outgoing(&self, _v_in: [f64; 2], _mass: f64, _rng: &mut Rng) -> [f64; 2] {
-        todo!("bath helper")
+    /// `[v_t, -v_n]`, exactly; no draws.
+    fn outgoing(&self, v_in: [f64; 2], _mass: f64, _rng: &mut Rng) -> [f64; 2] {
+        [v_in[0], -v_in[1]]
     }
 }
 
 impl WallRule for InelasticWall {
     const RANDOM: bool = false;
-    fn outgoing(&self, _v_in: [f64; 2], _mass: f64, _rng: &mut Rng) -> [f64; 2] {
-        todo!("bath helper")
+    /// `[v_t, -r v_n]` (one rounding in the product); no draws.
+    fn outgoing(&self, v_in: [f64; 2], _mass: f64, _rng: &mut Rng) -> [f64; 2] {
+        [v_in[0], -self.restitution * v_in[1]]
     }
 }

@@ -17,6 +17,34 @@ pub enum WallError {
     },
 }
 
+impl WallError {
+    /// `value` if it is a finite number > 0, else the error naming `name`.
+    pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, Self> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(Self::OutOfRange {
+                name,
+                value,
+                allowed: "(0, +inf), finite",
+            })
+        }
+    }
+
+    /// `value` if it lies in [0, 1] (NaN does not), else the error.
+    pub(crate) fn unit_interval(name: &'static str, value: f64) -> Result<f64, Self> {
+        if (0.0..=1.0).contains(&value) {
+            Ok(value)
+        } else {
+            Err(Self::OutOfRange {
+                name,
+                value,
+                allowed: "[0, 1]",
+            })
+        }
+    }
+}
+
 /// What a wall does to a disk that touches it. `v_in` and the result are in
 /// the wall's frame: `[tangential, normal]`, the normal pointing into the
 /// system, so `v_in[1] <= 0` and the result's normal component is > 0
