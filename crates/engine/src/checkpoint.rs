@@ -53,6 +53,8 @@ pub struct Checkpoint {
     pub height: Option<f64>,
     /// Gravity (must match the scene).
     pub g: f64,
+    /// True for a fully periodic box.
+    pub periodic_y: bool,
     /// Restitution (must match the scene).
     pub restitution: f64,
     /// Absolute time of local time 0.
@@ -73,4 +75,6 @@ pub struct Checkpoint {
     pub ledger: Ledger,
     /// The sampling clock, if observing.
     pub sampling: Option<SampleClock>,
+    /// Absolute time at the start of the current collapse-detection window.
+    pub collapse_window_time: f64,
 }

@@ -11,13 +11,24 @@
 //! (walls, the generator). It never touches files, terminals or plots, and
 //! talks to measurements only through the [`Observer`] hooks.
 
+mod audit;
+mod boundary;
+mod build;
+mod cells;
 mod checkpoint;
+mod disks;
 mod error;
+mod init;
+mod kind;
 mod observer;
+mod rules;
 mod scene;
+mod sim_impl;
 mod simulation;
+mod system;
 mod validate;
 
+pub use build::{build, restore};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint, DiskState, SampleClock};
 pub use error::{EngineError, SceneError};
 pub use observer::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
@@ -27,24 +38,3 @@ pub use scene::{
 };
 pub use simulation::{Audit, Counters, Ledger, Limits, Simulation, Stop};
 pub use validate::Resolved;
-
-/// Builds a system from a scene and its initial state (`start` replaces
-/// the scene's `start` section when the scene starts from a state file).
-pub fn build<O: Observer + Send + 'static>(
-    scene: &Scene,
-    start: Option<&Checkpoint>,
-    observer: O,
-) -> Result<Box<dyn Simulation<O>>, EngineError> {
-    let _ = (scene, start, observer);
-    todo!("engine")
-}
-
-/// Continues a run from a checkpoint of the same scene, bit for bit.
-pub fn restore<O: Observer + Send + 'static>(
-    scene: &Scene,
-    checkpoint: &Checkpoint,
-    observer: O,
-) -> Result<Box<dyn Simulation<O>>, EngineError> {
-    let _ = (scene, checkpoint, observer);
-    todo!("engine")
-}

@@ -1,0 +1,288 @@
+//! From a scene to a running system: the one place where the scene's
+//! choices become type parameters.
+
+use edisks_bath::{InelasticWall, MaxwellWall, Rng, SpecularWall, ThermalWall, rng_from_seed};
+use edisks_geometry::{Field, Gravity, NoField, Vec2};
+
+use crate::boundary::{Boundary, Column, FloorRule, PeriodicBox};
+use crate::cells::Grid;
+use crate::disks::Disks;
+use crate::init::{Placement, place};
+use crate::rules::{CollisionRule, Elastic, Inelastic, Tc};
+use crate::system::System;
+use crate::{
+    BoxKind, CHECKPOINT_FORMAT, Checkpoint, EngineError, FloorSpec, Observer, Resolved, Scene,
+    Simulation, SystemInfo, TopSpec,
+};
+
+/// Cells in a column's grid, at most, per disk: above the grid the top row's
+/// cells extend to infinity, so this bounds memory without losing contacts.
+const COLUMN_CELLS_PER_DISK: f64 = 16.0;
+
+struct Parts<O> {
+    res: Resolved,
+    disks: Disks,
+    rng: Rng,
+    observer: O,
+    info: SystemInfo,
+    scene: Scene,
+    resume: Option<Checkpoint>,
+}
+
+/// Builds a system from a scene and, optionally, a state to start from.
+pub fn build<O: Observer + Send + 'static>(
+    scene: &Scene,
+    start: Option<&Checkpoint>,
+    observer: O,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    let res = scene.resolve()?;
+    let mut rng = rng_from_seed(scene.run.seed);
+    let Placement { r, v } = place(scene, &res, start, &mut rng)?;
+    let disks = Disks {
+        r,
+        v,
+        t: vec![0.0; res.n],
+        image: vec![0; res.n],
+        cell: vec![0; res.n],
+    };
+    let info = info_of(scene, &res);
+    let parts = Parts {
+        res,
+        disks,
+        rng,
+        observer,
+        info,
+        scene: scene.clone(),
+        resume: None,
+    };
+    let sim = dispatch(parts)?;
+    let a = sim.audit();
+    if a.min_pair_distance < 1.0 - 1e-9 || a.floor_penetration < -1e-9 || !a.all_finite {
+        return Err(EngineError::State(format!(
+            "the initial state overlaps: closest pair at {:.12} d, lowest centre {:.3e} below the floor contact",
+            a.min_pair_distance,
+            (-a.floor_penetration).max(0.0)
+        )));
+    }
+    Ok(sim)
+}
+
+/// Continues from a checkpoint of the same scene, bit for bit.
+pub fn restore<O: Observer + Send + 'static>(
+    scene: &Scene,
+    ck: &Checkpoint,
+    observer: O,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    let res = scene.resolve()?;
+    let info = info_of(scene, &res);
+    if ck.format != CHECKPOINT_FORMAT {
+        return Err(EngineError::State(format!(
+            "checkpoint format {} (this program reads {CHECKPOINT_FORMAT})",
+            ck.format
+        )));
+    }
+    let matches = ck.n == res.n
+        && ck.disks.len() == res.n
+        && ck.width == res.width
+        && ck.g == res.g
+        && ck.restitution == scene.collisions.restitution
+        && ck.periodic_y == info.periodic_y
+        && ck.height == res.height.is_finite().then_some(res.height);
+    if !matches {
+        return Err(EngineError::State(
+            "the checkpoint does not belong to this scene (n, box, gravity or restitution differ)"
+                .into(),
+        ));
+    }
+    if scene.collisions.tc.is_some() != ck.last_collision.is_some() {
+        return Err(EngineError::State(
+            "the checkpoint and the scene disagree on the TC model".into(),
+        ));
+    }
+    let disks = Disks {
+        r: ck.disks.iter().map(|d| Vec2::new(d.r[0], d.r[1])).collect(),
+        v: ck.disks.iter().map(|d| Vec2::new(d.v[0], d.v[1])).collect(),
+        t: ck.disks.iter().map(|d| d.t).collect(),
+        image: ck.disks.iter().map(|d| d.image).collect(),
+        cell: ck.disks.iter().map(|d| d.cell).collect(),
+    };
+    let finite = disks
+        .r
+        .iter()
+        .chain(&disks.v)
+        .all(|p| p.x.is_finite() && p.y.is_finite())
+        && disks.t.iter().all(|t| t.is_finite());
+    if !finite {
+        return Err(EngineError::State(
+            "the checkpoint holds non-finite values".into(),
+        ));
+    }
+    let parts = Parts {
+        res,
+        disks,
+        rng: ck.rng.restore(),
+        observer,
+        info,
+        scene: scene.clone(),
+        resume: Some(ck.clone()),
+    };
+    dispatch(parts)
+}
+
+fn info_of(scene: &Scene, res: &Resolved) -> SystemInfo {
+    SystemInfo {
+        n: res.n,
+        width: res.width,
+        height: res.height,
+        g: res.g,
+        diameter: 1.0,
+        mass: 1.0,
+        periodic_y: scene.domain.kind == BoxKind::Periodic,
+    }
+}
+
+fn dispatch<O: Observer + Send + 'static>(
+    p: Parts<O>,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    if p.res.g > 0.0 {
+        with_field(Gravity { g: p.res.g }, p)
+    } else {
+        with_field(NoField, p)
+    }
+}
+
+fn with_field<F: Field, O: Observer + Send + 'static>(
+    field: F,
+    p: Parts<O>,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    if p.info.periodic_y {
+        return with_boundary(field, PeriodicBox, p);
+    }
+    let wall_err = |e: edisks_bath::WallError| {
+        EngineError::Scene(crate::SceneError::OutOfRange {
+            key: "box.floor".into(),
+            value: e.to_string(),
+            allowed: "see the floor rule's documentation".into(),
+        })
+    };
+    let floor = match p.scene.domain.floor {
+        FloorSpec::Thermal { temperature } => {
+            FloorRule::Thermal(ThermalWall::new(temperature).map_err(wall_err)?)
+        }
+        FloorSpec::Specular => FloorRule::Specular(SpecularWall),
+        FloorSpec::Inelastic { restitution } => {
+            FloorRule::Inelastic(InelasticWall::new(restitution).map_err(wall_err)?)
+        }
+        FloorSpec::Maxwell {
+            temperature,
+            accommodation,
+        } => FloorRule::Maxwell(MaxwellWall::new(temperature, accommodation).map_err(wall_err)?),
+    };
+    let lid = match p.scene.domain.top {
+        TopSpec::Open => None,
+        TopSpec::Lid { height } => Some(height),
+    };
+    with_boundary(field, Column { floor, lid }, p)
+}
+
+fn with_boundary<F: Field, B: Boundary, O: Observer + Send + 'static>(
+    field: F,
+    boundary: B,
+    p: Parts<O>,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    let r = p.scene.collisions.restitution;
+    match p.scene.collisions.tc {
+        Some(tc) => {
+            let last = match &p.resume {
+                Some(ck) => ck.last_collision.clone().unwrap_or_default(),
+                None => vec![f64::NEG_INFINITY; p.res.n],
+            };
+            finish(field, boundary, Tc { r, tc, last }, p)
+        }
+        None if r == 1.0 => finish(field, boundary, Elastic, p),
+        None => finish(field, boundary, Inelastic { r }, p),
+    }
+}
+
+fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>(
+    field: F,
+    boundary: B,
+    rule: C,
+    p: Parts<O>,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    let Parts {
+        res,
+        mut disks,
+        rng,
+        observer,
+        info,
+        scene,
+        resume,
+    } = p;
+    let grid_height = if info.periodic_y {
+        res.height
+    } else {
+        // Cover the bed and a generous atmosphere, within the cell budget.
+        let nx = (res.width / scene.run.cell_size).floor().max(1.0);
+        let budget_rows = (COLUMN_CELLS_PER_DISK * res.n as f64 / nx).max(4.0);
+        let bed = res.n as f64 / res.width + 2.0;
+        let wanted = (bed * 4.0 + 10.0 * (1.0 / res.g.max(1e-300)).min(1e4)).max(8.0);
+        let mut h = wanted.min(budget_rows * (res.width / nx));
+        if res.height.is_finite() {
+            h = h.min(res.height + 1.0);
+        }
+        h.max(2.0)
+    };
+    let periodic_height = info.periodic_y.then_some(res.height);
+    let mut grid = Grid::new(
+        res.n,
+        res.width,
+        periodic_height,
+        grid_height,
+        scene.run.cell_size,
+    );
+    if resume.is_none() {
+        for i in 0..disks.len() {
+            disks.cell[i] = grid.cell_of(disks.r[i]);
+        }
+    }
+    for i in 0..disks.len() {
+        if disks.cell[i] as usize >= (grid.nx * grid.ny) as usize {
+            return Err(EngineError::State(format!(
+                "disk {i} lies in cell {} outside the grid",
+                disks.cell[i]
+            )));
+        }
+        grid.insert(i as u32, disks.cell[i]);
+    }
+    let mut sys = System::assemble(
+        field,
+        boundary,
+        rule,
+        observer,
+        disks,
+        grid,
+        rng,
+        info,
+        scene.collisions.restitution,
+        scene.run.rebase_interval,
+    );
+    match &resume {
+        Some(ck) => {
+            sys.now = ck.local_time;
+            sys.origin = ck.time_origin;
+            sys.next_rebase = ck.next_rebase;
+            sys.counters = ck.counters;
+            sys.ledger = ck.ledger;
+            sys.sampling = ck.sampling;
+            sys.collapse_window_time = ck.collapse_window_time;
+        }
+        None => {
+            let (e, p) = sys.energy_momentum_at(0.0);
+            sys.ledger.initial_energy = e;
+            sys.ledger.initial_momentum = [p.x, p.y];
+        }
+    }
+    sys.rebuild();
+    Ok(Box::new(sys))
+}

@@ -1,0 +1,186 @@
+//! The cell grid: square-ish cells not smaller than a diameter, periodic in
+//! x (and in y for a periodic box), with intrusive doubly linked lists.
+//!
+//! A column's bottom row extends down to -infinity and its top row up to
+//! +infinity, so no disk ever leaves the grid however high it flies: disks
+//! above the grid share the top row's tall cells and still see every disk
+//! they could touch.
+
+use edisks_geometry::Vec2;
+
+const NONE: u32 = u32::MAX;
+
+/// A neighbour cell of a disk's cell, with the image shift to apply to the
+/// positions of the disks in it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Neighbour {
+    pub cell: u32,
+    pub shift: Vec2,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Grid {
+    pub nx: u32,
+    pub ny: u32,
+    pub wx: f64,
+    pub wy: f64,
+    pub width: f64,
+    /// Periodic height (periodic box) or None (column).
+    pub periodic_height: Option<f64>,
+    head: Vec<u32>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+}
+
+impl Grid {
+    /// A grid for a box of `width` and either a periodic `height` or a
+    /// column whose grid spans `[0, grid_height)` (top row extended to
+    /// infinity). Cells are at least `cell_min` wide.
+    pub fn new(
+        n: usize,
+        width: f64,
+        periodic_height: Option<f64>,
+        grid_height: f64,
+        cell_min: f64,
+    ) -> Self {
+        let nx = ((width / cell_min).floor() as u32).max(1);
+        let wx = width / nx as f64;
+        let (ny, wy) = match periodic_height {
+            Some(h) => {
+                let ny = ((h / cell_min).floor() as u32).max(1);
+                (ny, h / ny as f64)
+            }
+            None => {
+                let ny = ((grid_height / wx).ceil() as u32).max(1);
+                (ny, wx)
+            }
+        };
+        Grid {
+            nx,
+            ny,
+            wx,
+            wy,
+            width,
+            periodic_height,
+            head: vec![NONE; (nx * ny) as usize],
+            next: vec![NONE; n],
+            prev: vec![NONE; n],
+        }
+    }
+
+    /// The cell holding a centre at `r` (x in [0, width) up to round-off).
+    pub fn cell_of(&self, r: Vec2) -> u32 {
+        let cx = ((r.x / self.wx).floor() as i64).clamp(0, self.nx as i64 - 1) as u32;
+        let cy = ((r.y / self.wy).floor() as i64).clamp(0, self.ny as i64 - 1) as u32;
+        cy * self.nx + cx
+    }
+
+    /// Lower-left and upper-right corners of a cell; a column's bottom and
+    /// top rows are unbounded below and above.
+    pub fn bounds(&self, cell: u32) -> (Vec2, Vec2) {
+        let cx = cell % self.nx;
+        let cy = cell / self.nx;
+        let lo_x = cx as f64 * self.wx;
+        let hi_x = if cx + 1 == self.nx {
+            self.width
+        } else {
+            (cx + 1) as f64 * self.wx
+        };
+        let mut lo_y = cy as f64 * self.wy;
+        let mut hi_y = match self.periodic_height {
+            Some(h) if cy + 1 == self.ny => h,
+            _ => (cy + 1) as f64 * self.wy,
+        };
+        if self.periodic_height.is_none() {
+            if cy == 0 {
+                lo_y = f64::NEG_INFINITY;
+            }
+            if cy + 1 == self.ny {
+                hi_y = f64::INFINITY;
+            }
+        }
+        (Vec2::new(lo_x, lo_y), Vec2::new(hi_x, hi_y))
+    }
+
+    pub fn insert(&mut self, i: u32, cell: u32) {
+        let h = self.head[cell as usize];
+        self.next[i as usize] = h;
+        self.prev[i as usize] = NONE;
+        if h != NONE {
+            self.prev[h as usize] = i;
+        }
+        self.head[cell as usize] = i;
+    }
+
+    pub fn remove(&mut self, i: u32, cell: u32) {
+        let (p, n) = (self.prev[i as usize], self.next[i as usize]);
+        if p == NONE {
+            self.head[cell as usize] = n;
+        } else {
+            self.next[p as usize] = n;
+        }
+        if n != NONE {
+            self.prev[n as usize] = p;
+        }
+    }
+
+    /// First disk of a cell's list.
+    #[inline]
+    pub fn first(&self, cell: u32) -> u32 {
+        self.head[cell as usize]
+    }
+
+    /// Next disk in the same cell's list.
+    #[inline]
+    pub fn next_of(&self, i: u32) -> u32 {
+        self.next[i as usize]
+    }
+
+    /// The (up to) nine cells around `cell`, with the image shift of each.
+    /// Fewer at a column's bottom and top rows.
+    pub fn neighbours(&self, cell: u32, out: &mut [Neighbour; 9]) -> usize {
+        let cx = (cell % self.nx) as i64;
+        let cy = (cell / self.nx) as i64;
+        let (nx, ny) = (self.nx as i64, self.ny as i64);
+        let mut k = 0;
+        for dy in -1..=1i64 {
+            let mut y = cy + dy;
+            let mut sy = 0.0;
+            match self.periodic_height {
+                Some(h) => {
+                    if y < 0 {
+                        y += ny;
+                        sy = -h;
+                    } else if y >= ny {
+                        y -= ny;
+                        sy = h;
+                    }
+                    // A periodic direction with fewer than 3 cells would visit a row twice with different
+                    // shifts: that is right (two images), and with 1 row the same row thrice.
+                }
+                None => {
+                    if y < 0 || y >= ny {
+                        continue;
+                    }
+                }
+            }
+            for dx in -1..=1i64 {
+                let mut x = cx + dx;
+                let mut sx = 0.0;
+                if x < 0 {
+                    x += nx;
+                    sx = -self.width;
+                } else if x >= nx {
+                    x -= nx;
+                    sx = self.width;
+                }
+                out[k] = Neighbour {
+                    cell: (y * nx + x) as u32,
+                    shift: Vec2::new(sx, sy),
+                };
+                k += 1;
+            }
+        }
+        k
+    }
+}

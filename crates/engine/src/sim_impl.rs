@@ -1,0 +1,88 @@
+//! The object-safe face of a generic system.
+
+use edisks_bath::RngState;
+use edisks_geometry::{Field, Vec2};
+
+use crate::boundary::Boundary;
+use crate::rules::CollisionRule;
+use crate::system::System;
+use crate::{
+    Audit, CHECKPOINT_FORMAT, Checkpoint, Counters, DiskState, EngineError, Ledger, Limits,
+    Observer, SampleClock, Simulation, Stop, SystemInfo,
+};
+
+impl<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static> Simulation<O>
+    for System<F, B, C, O>
+{
+    fn info(&self) -> SystemInfo {
+        self.info
+    }
+    fn time(&self) -> f64 {
+        self.origin + self.now
+    }
+    fn counters(&self) -> Counters {
+        self.counters
+    }
+    fn ledger(&self) -> Ledger {
+        let mut l = self.ledger;
+        l.gravity_impulse = -(self.info.n as f64) * self.field.g() * self.time();
+        l
+    }
+    fn advance(&mut self, limits: Limits) -> Result<Stop, EngineError> {
+        self.run(limits)
+    }
+    fn start_observing(&mut self, interval: f64) {
+        self.sampling = Some(SampleClock {
+            interval,
+            next: self.now,
+            index: 0,
+        });
+    }
+    fn stop_observing(&mut self) {
+        self.sampling = None;
+    }
+    fn observer(&self) -> &O {
+        &self.observer
+    }
+    fn observer_mut(&mut self) -> &mut O {
+        &mut self.observer
+    }
+    fn audit(&self) -> Audit {
+        crate::audit::audit(self)
+    }
+    fn snapshot(&self) -> (Vec<Vec2>, Vec<Vec2>, Vec<i64>) {
+        let (mut r, mut v, mut img) = (Vec::new(), Vec::new(), Vec::new());
+        self.state_at(self.now, &mut r, &mut v, &mut img);
+        (r, v, img)
+    }
+    fn checkpoint(&self) -> Checkpoint {
+        let d = &self.disks;
+        Checkpoint {
+            format: CHECKPOINT_FORMAT,
+            n: self.info.n,
+            width: self.info.width,
+            height: self.info.height.is_finite().then_some(self.info.height),
+            g: self.field.g(),
+            periodic_y: B::PERIODIC_Y,
+            restitution: self.restitution,
+            time_origin: self.origin,
+            local_time: self.now,
+            next_rebase: self.next_rebase,
+            disks: (0..d.len())
+                .map(|i| DiskState {
+                    r: [d.r[i].x, d.r[i].y],
+                    v: [d.v[i].x, d.v[i].y],
+                    t: d.t[i],
+                    image: d.image[i],
+                    cell: d.cell[i],
+                })
+                .collect(),
+            last_collision: self.rule.last_collisions(),
+            rng: RngState::capture(&self.rng),
+            counters: self.counters,
+            ledger: self.ledger,
+            sampling: self.sampling,
+            collapse_window_time: self.collapse_window_time,
+        }
+    }
+}

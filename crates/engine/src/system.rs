@@ -1,0 +1,511 @@
+//! The event loop of one system, generic over field, boundary, pair rule
+//! and observer.
+
+use edisks_bath::Rng;
+use edisks_events::{CalendarQueue, Event, LazyScheduler, NO_PARTNER, Popped};
+use edisks_geometry::{CellExit, Field, Vec2, time_to_cell_exit, time_to_contact_disk_disk};
+
+use crate::boundary::Boundary;
+use crate::cells::{Grid, Neighbour};
+use crate::disks::Disks;
+use crate::kind::Kind;
+use crate::rules::CollisionRule;
+use crate::{
+    CollisionRecord, Counters, EngineError, Ledger, Observer, SampleClock, SystemInfo, WallRecord,
+};
+
+pub(crate) type Scheduler = LazyScheduler<Kind, CalendarQueue<Event<Kind>>>;
+
+const NONE: u32 = u32::MAX;
+
+/// Events between two checks for inelastic collapse.
+const COLLAPSE_WINDOW: u64 = 1 << 20;
+/// Simulated time a collapse window must advance, in tau.
+const COLLAPSE_MIN_ADVANCE: f64 = 1e-9;
+
+/// One system of disks and everything that advances it.
+pub(crate) struct System<F: Field, B: Boundary, C: CollisionRule, O: Observer> {
+    pub field: F,
+    pub boundary: B,
+    pub rule: C,
+    pub observer: O,
+    pub disks: Disks,
+    pub grid: Grid,
+    pub sched: Scheduler,
+    pub rng: Rng,
+    /// Local time of the last processed event (or limit).
+    pub now: f64,
+    /// Absolute time of local time 0.
+    pub origin: f64,
+    pub next_rebase: f64,
+    pub rebase_interval: f64,
+    pub counters: Counters,
+    pub ledger: Ledger,
+    pub sampling: Option<SampleClock>,
+    pub info: SystemInfo,
+    pub restitution: f64,
+    pub collapse_window_time: f64,
+    pub last_pair: (u32, u32),
+    scratch_r: Vec<Vec2>,
+    scratch_v: Vec<Vec2>,
+    scratch_img: Vec<i64>,
+}
+
+impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
+    #[allow(clippy::too_many_arguments)]
+    pub fn assemble(
+        field: F,
+        boundary: B,
+        rule: C,
+        observer: O,
+        disks: Disks,
+        grid: Grid,
+        rng: Rng,
+        info: SystemInfo,
+        restitution: f64,
+        rebase_interval: f64,
+    ) -> Self {
+        let n = disks.len();
+        let sched = LazyScheduler::new(n, CalendarQueue::new());
+        System {
+            field,
+            boundary,
+            rule,
+            observer,
+            disks,
+            grid,
+            sched,
+            rng,
+            now: 0.0,
+            origin: 0.0,
+            next_rebase: rebase_interval,
+            rebase_interval,
+            counters: Counters::default(),
+            ledger: Ledger::default(),
+            sampling: None,
+            info,
+            restitution,
+            collapse_window_time: 0.0,
+            last_pair: (NONE, NONE),
+            scratch_r: Vec::new(),
+            scratch_v: Vec::new(),
+            scratch_img: Vec::new(),
+        }
+    }
+
+    /// Puts every disk into its stored cell and predicts all events.
+    pub fn rebuild(&mut self) {
+        self.sched.clear();
+        for i in 0..self.disks.len() as u32 {
+            self.predict(i);
+        }
+    }
+
+    /// Contact time (local) of the pair, as a pure function of the two
+    /// delayed states: computed with the lower index first so that both
+    /// disks predict the very same bits, which makes restarts bit-identical.
+    #[inline(always)]
+    fn pair_time(&self, i: u32, j: u32, shift_j: Vec2) -> Option<f64> {
+        let (a, b, s) = if i < j {
+            (i as usize, j as usize, shift_j)
+        } else {
+            (j as usize, i as usize, -shift_j)
+        };
+        let d = &self.disks;
+        let t0 = d.t[a].max(d.t[b]);
+        let (ra, va) = d.at(&self.field, a, t0);
+        let (rb, vb) = d.at(&self.field, b, t0);
+        let dr = ra - (rb + s);
+        let dv = va - vb;
+        time_to_contact_disk_disk(dr, dv, 1.0).map(|dt| t0 + dt)
+    }
+
+    /// Schedules disk `i`'s earliest event: a wall, a cell edge or a partner.
+    pub fn predict(&mut self, i: u32) {
+        let iu = i as usize;
+        let now = self.now;
+        let g = self.field.g();
+        let mut best_t = f64::INFINITY;
+        let mut best_kind = Kind::Collision;
+        let mut best_partner = NO_PARTNER;
+
+        if let Some((dt, kind)) =
+            self.boundary
+                .wall_event(self.disks.r[iu].y, self.disks.v[iu].y, g)
+        {
+            best_t = (self.disks.t[iu] + dt).max(now);
+            best_kind = kind;
+        }
+
+        let cell = self.disks.cell[iu];
+        let (r_now, v_now) = self.disks.at(&self.field, iu, now);
+        let (lo, hi) = self.grid.bounds(cell);
+        let (dt, exit) = time_to_cell_exit(r_now, v_now, g, lo, hi);
+        let t_exit = now + dt;
+        if t_exit < best_t {
+            let kind = match exit {
+                CellExit::Left => Some(Kind::CrossLeft),
+                CellExit::Right => Some(Kind::CrossRight),
+                CellExit::Down => Some(Kind::CrossDown),
+                CellExit::Up => Some(Kind::CrossUp),
+                CellExit::Never => None,
+            };
+            if let Some(k) = kind {
+                best_t = t_exit;
+                best_kind = k;
+            }
+        }
+
+        let mut nb = [Neighbour {
+            cell: 0,
+            shift: Vec2::zeros(),
+        }; 9];
+        let count = self.grid.neighbours(cell, &mut nb);
+        for n in &nb[..count] {
+            let mut j = self.grid.first(n.cell);
+            while j != NONE {
+                if j != i || n.shift != Vec2::zeros() {
+                    if let Some(t) = self.pair_time(i, j, n.shift) {
+                        let t = t.max(now);
+                        if t < best_t {
+                            best_t = t;
+                            best_kind = Kind::Collision;
+                            best_partner = j;
+                        }
+                    }
+                }
+                j = self.grid.next_of(j);
+            }
+        }
+
+        if best_t.is_finite() {
+            let partner = if best_kind == Kind::Collision {
+                best_partner
+            } else {
+                NO_PARTNER
+            };
+            self.sched.schedule(best_t, i, partner, best_kind);
+        }
+    }
+
+    /// Emits every sample of the grid due at or before local time `t`.
+    fn samples_until(&mut self, t: f64) {
+        while let Some(clock) = self.sampling {
+            if clock.next > t {
+                break;
+            }
+            self.take_sample(clock.next, clock.index);
+            let c = self.sampling.as_mut().expect("sampling");
+            c.index += 1;
+            c.next += c.interval;
+        }
+    }
+
+    /// Positions (wrapped), velocities and images of all disks at local `t`.
+    pub fn state_at(
+        &self,
+        t: f64,
+        r_out: &mut Vec<Vec2>,
+        v_out: &mut Vec<Vec2>,
+        img_out: &mut Vec<i64>,
+    ) {
+        let n = self.disks.len();
+        r_out.clear();
+        v_out.clear();
+        img_out.clear();
+        let w = self.info.width;
+        for i in 0..n {
+            let (mut r, v) = self.disks.at(&self.field, i, t);
+            let mut img = self.disks.image[i];
+            // Round-off may put a centre a hair past the periodic edge before its wrap event.
+            if r.x >= w {
+                r.x -= w;
+                img += 1;
+            } else if r.x < 0.0 {
+                r.x += w;
+                img -= 1;
+            }
+            if B::PERIODIC_Y {
+                let h = self.info.height;
+                r.y = r.y.rem_euclid(h);
+            }
+            r_out.push(r);
+            v_out.push(v);
+            img_out.push(img);
+        }
+    }
+
+    fn take_sample(&mut self, t: f64, index: u64) {
+        let mut r = std::mem::take(&mut self.scratch_r);
+        let mut v = std::mem::take(&mut self.scratch_v);
+        let mut img = std::mem::take(&mut self.scratch_img);
+        self.state_at(t, &mut r, &mut v, &mut img);
+        let snap = crate::Snapshot {
+            time: self.origin + t,
+            index,
+            positions: &r,
+            velocities: &v,
+            images: &img,
+            info: &self.info,
+        };
+        self.observer.sample(&snap);
+        self.scratch_r = r;
+        self.scratch_v = v;
+        self.scratch_img = img;
+    }
+
+    /// Runs events until a limit; the decisions depend only on the state
+    /// and the limits, never on where earlier calls stopped.
+    pub fn run(&mut self, limits: crate::Limits) -> Result<crate::Stop, EngineError> {
+        let start_events = self.counters.events;
+        let until_local = limits.until_time - self.origin;
+        loop {
+            if self.counters.collisions >= limits.until_collisions {
+                return Ok(crate::Stop::Collisions);
+            }
+            if self.counters.events - start_events >= limits.max_events {
+                return Ok(crate::Stop::Events);
+            }
+            let t_next = self.sched.peek_time().unwrap_or(f64::INFINITY);
+            if t_next > until_local {
+                if !until_local.is_finite() {
+                    return Err(EngineError::Integrity(
+                        "no event will ever happen (every disk at rest or flying freely forever)"
+                            .into(),
+                    ));
+                }
+                self.samples_until(until_local);
+                self.now = self.now.max(until_local);
+                return Ok(crate::Stop::Time);
+            }
+            self.samples_until(t_next);
+            match self.sched.pop() {
+                None => unreachable!("peeked entry vanished"),
+                Some(Popped::Orphaned { time, owner }) => {
+                    self.now = self.now.max(time);
+                    self.predict(owner);
+                }
+                Some(Popped::Valid(ev)) => {
+                    self.now = self.now.max(ev.time);
+                    self.process(ev);
+                    self.counters.events += 1;
+                    if self.counters.events % COLLAPSE_WINDOW == 0 {
+                        self.check_collapse()?;
+                    }
+                    if self.now >= self.next_rebase {
+                        self.rebase();
+                    }
+                }
+            }
+        }
+    }
+
+    fn check_collapse(&mut self) -> Result<(), EngineError> {
+        let t = self.origin + self.now;
+        let advance = t - self.collapse_window_time;
+        self.collapse_window_time = t;
+        if advance < COLLAPSE_MIN_ADVANCE {
+            return Err(EngineError::Collapse {
+                time: t,
+                events: COLLAPSE_WINDOW,
+                advance,
+                a: self.last_pair.0,
+                b: self.last_pair.1,
+            });
+        }
+        Ok(())
+    }
+
+    fn process(&mut self, ev: Event<Kind>) {
+        match ev.kind {
+            Kind::Collision => self.collide(ev.owner, ev.partner),
+            Kind::Floor | Kind::Lid => self.touch_wall(ev.owner, ev.kind),
+            Kind::CrossLeft | Kind::CrossRight | Kind::CrossDown | Kind::CrossUp => {
+                self.cross(ev.owner, ev.kind)
+            }
+        }
+    }
+
+    fn collide(&mut self, i: u32, j: u32) {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        let (au, bu) = (a as usize, b as usize);
+        let t = self.now;
+        let (ra, va) = self.disks.advance(&self.field, au, t);
+        let (rb, vb) = self.disks.advance(&self.field, bu, t);
+        let mut dr = ra - rb;
+        let w = self.info.width;
+        dr.x -= w * (dr.x / w).round();
+        if B::PERIODIC_Y {
+            let h = self.info.height;
+            dr.y -= h * (dr.y / h).round();
+        }
+        let dist = dr.norm();
+        let n = dr / dist;
+        let vn = n.dot(&(va - vb));
+        self.sched.invalidate(a);
+        self.sched.invalidate(b);
+        self.last_pair = (a, b);
+        if vn < 0.0 {
+            let (r, tc_elastic) = self.rule.restitution(a, b, t);
+            let dv = n * (0.5 * (1.0 + r) * vn);
+            let va2 = va - dv;
+            let vb2 = vb + dv;
+            let lost = if C::DISSIPATIVE {
+                let lost = 0.5 * (va.norm_squared() + vb.norm_squared())
+                    - 0.5 * (va2.norm_squared() + vb2.norm_squared());
+                self.ledger.dissipated += lost;
+                lost
+            } else {
+                0.0
+            };
+            self.ledger.virial -= dr.dot(&dv);
+            self.disks.v[au] = va2;
+            self.disks.v[bu] = vb2;
+            self.counters.collisions += 1;
+            if tc_elastic {
+                self.counters.tc_activations += 1;
+            }
+            if O::WANTS_EVENTS && self.sampling.is_some() {
+                let mut pos = ra;
+                pos.x = pos.x.rem_euclid(w);
+                self.observer.collision(&CollisionRecord {
+                    time: self.origin + t,
+                    i: a,
+                    j: b,
+                    position_i: pos,
+                    normal: n,
+                    normal_speed: vn,
+                    energy_lost: lost,
+                    tc_elastic,
+                });
+            }
+        }
+        self.predict(a);
+        self.predict(b);
+    }
+
+    fn touch_wall(&mut self, i: u32, kind: Kind) {
+        let iu = i as usize;
+        let t = self.now;
+        let (r, v) = self.disks.advance(&self.field, iu, t);
+        let v_out = self.boundary.bounce(kind, v, &mut self.rng);
+        let gain = 0.5 * (v_out.norm_squared() - v.norm_squared());
+        let dp = v_out - v;
+        if kind == Kind::Floor {
+            self.ledger.floor_input += gain;
+            self.counters.floor_hits += 1;
+        } else {
+            self.ledger.lid_input += gain;
+            self.counters.lid_hits += 1;
+        }
+        self.ledger.wall_impulse[0] += dp.x;
+        self.ledger.wall_impulse[1] += dp.y;
+        self.disks.v[iu] = v_out;
+        self.sched.invalidate(i);
+        if O::WANTS_EVENTS && self.sampling.is_some() {
+            self.observer.wall(&WallRecord {
+                time: self.origin + t,
+                i,
+                x: r.x.rem_euclid(self.info.width),
+                v_in: v,
+                v_out,
+                floor: kind == Kind::Floor,
+            });
+        }
+        self.predict(i);
+    }
+
+    fn cross(&mut self, i: u32, kind: Kind) {
+        let iu = i as usize;
+        let old = self.disks.cell[iu];
+        let (nx, ny) = (self.grid.nx, self.grid.ny);
+        let (mut cx, mut cy) = (old % nx, old / nx);
+        let mut wrap_x = 0.0;
+        let mut wrap_y = 0.0;
+        match kind {
+            Kind::CrossLeft => {
+                if cx == 0 {
+                    cx = nx - 1;
+                    wrap_x = self.info.width;
+                } else {
+                    cx -= 1;
+                }
+            }
+            Kind::CrossRight => {
+                if cx + 1 == nx {
+                    cx = 0;
+                    wrap_x = -self.info.width;
+                } else {
+                    cx += 1;
+                }
+            }
+            Kind::CrossDown => {
+                if cy == 0 {
+                    cy = ny - 1;
+                    wrap_y = self.info.height;
+                } else {
+                    cy -= 1;
+                }
+            }
+            _ => {
+                if cy + 1 == ny {
+                    cy = 0;
+                    wrap_y = -self.info.height;
+                } else {
+                    cy += 1;
+                }
+            }
+        }
+        if wrap_x != 0.0 || wrap_y != 0.0 {
+            // Moving the stored position changes the disk's state bits, so its
+            // partners' predictions must be redone from the new state.
+            let t = self.now;
+            self.disks.advance(&self.field, iu, t);
+            self.disks.r[iu].x += wrap_x;
+            self.disks.r[iu].y += wrap_y;
+            if wrap_x < 0.0 {
+                self.disks.image[iu] += 1;
+            } else if wrap_x > 0.0 {
+                self.disks.image[iu] -= 1;
+            }
+            self.sched.invalidate(i);
+        }
+        let new = cy * nx + cx;
+        self.grid.remove(i, old);
+        self.grid.insert(i, new);
+        self.disks.cell[iu] = new;
+        self.counters.cell_crossings += 1;
+        self.predict(i);
+    }
+
+    /// Shifts the local time origin to now so that time differences keep
+    /// their digits however long the run, then predicts everything anew.
+    fn rebase(&mut self) {
+        let shift = self.now;
+        for t in &mut self.disks.t {
+            *t -= shift;
+        }
+        self.rule.rebase(shift);
+        if let Some(c) = self.sampling.as_mut() {
+            c.next -= shift;
+        }
+        self.origin += shift;
+        self.now = 0.0;
+        self.next_rebase = self.rebase_interval;
+        self.counters.rebases += 1;
+        self.rebuild();
+    }
+
+    /// Kinetic plus potential energy and momentum at local `t`.
+    pub fn energy_momentum_at(&self, t: f64) -> (f64, Vec2) {
+        let g = self.field.g();
+        let mut e = 0.0;
+        let mut p = Vec2::zeros();
+        for i in 0..self.disks.len() {
+            let (r, v) = self.disks.at(&self.field, i, t);
+            e += 0.5 * v.norm_squared() + g * r.y;
+            p += v;
+        }
+        (e, p)
+    }
+}

@@ -1,0 +1,120 @@
+//! End-to-end checks of the engine on small systems.
+
+use edisks_engine::{
+    BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene, StartSpec,
+    TopSpec, build,
+};
+
+fn elastic_box(n: usize, phi: f64) -> Scene {
+    Scene {
+        domain: BoxSpec {
+            kind: BoxKind::Periodic,
+            width: None,
+            height: None,
+            n: Some(n),
+            layers: None,
+            packing_fraction: Some(phi),
+            floor: FloorSpec::default(),
+            top: TopSpec::Open,
+        },
+        gravity: None,
+        collisions: CollisionSpec::default(),
+        start: StartSpec::default(),
+        run: RunSpec::default(),
+    }
+}
+
+fn column(nw: f64, nh: f64, lambda: f64, r: f64) -> Scene {
+    Scene {
+        domain: BoxSpec {
+            kind: BoxKind::Column,
+            width: Some(nw),
+            height: None,
+            n: None,
+            layers: Some(nh),
+            packing_fraction: None,
+            floor: FloorSpec::Thermal { temperature: 1.0 },
+            top: TopSpec::Open,
+        },
+        gravity: Some(GravitySpec {
+            g: None,
+            lambda: Some(lambda),
+        }),
+        collisions: CollisionSpec {
+            restitution: r,
+            tc: None,
+        },
+        start: StartSpec::default(),
+        run: RunSpec::default(),
+    }
+}
+
+#[test]
+fn elastic_box_conserves_energy_and_never_overlaps() {
+    let scene = elastic_box(400, 0.5);
+    let mut sim = build(&scene, None, ()).unwrap();
+    for _ in 0..10 {
+        sim.advance(Limits {
+            max_events: 50_000,
+            ..Limits::default()
+        })
+        .unwrap();
+        let a = sim.audit();
+        assert!(a.all_finite);
+        assert!(
+            a.min_pair_distance > 1.0 - 1e-9,
+            "overlap: {}",
+            a.min_pair_distance
+        );
+        assert!(
+            a.energy_ledger_error < 1e-12,
+            "energy error {}",
+            a.energy_ledger_error
+        );
+        assert!(
+            a.momentum_ledger_error < 1e-12,
+            "momentum error {}",
+            a.momentum_ledger_error
+        );
+    }
+    let c = sim.counters();
+    assert!(c.collisions > 100_000, "{c:?}");
+}
+
+#[test]
+fn ihshg_column_ledgers_close() {
+    let scene = column(20.0, 10.0, 50.0, 0.9);
+    let mut sim = build(&scene, None, ()).unwrap();
+    for _ in 0..10 {
+        sim.advance(Limits {
+            max_events: 50_000,
+            ..Limits::default()
+        })
+        .unwrap();
+        let a = sim.audit();
+        assert!(a.all_finite);
+        assert!(
+            a.min_pair_distance > 1.0 - 1e-9,
+            "overlap: {}",
+            a.min_pair_distance
+        );
+        assert!(
+            a.floor_penetration > -1e-9,
+            "floor: {}",
+            a.floor_penetration
+        );
+        assert!(
+            a.energy_ledger_error < 1e-9,
+            "energy error {}",
+            a.energy_ledger_error
+        );
+        assert!(
+            a.momentum_ledger_error < 1e-9,
+            "momentum error {}",
+            a.momentum_ledger_error
+        );
+    }
+    let c = sim.counters();
+    println!("{c:?} t = {}", sim.time());
+    assert!(c.floor_hits > 0 && c.collisions > 0);
+}
