@@ -18,6 +18,7 @@ mod cells;
 mod checkpoint;
 mod disks;
 mod error;
+mod exit;
 mod init;
 mod kind;
 mod observer;

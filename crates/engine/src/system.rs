@@ -3,11 +3,12 @@
 
 use edisks_bath::Rng;
 use edisks_events::{CalendarQueue, Event, LazyScheduler, NO_PARTNER, Popped};
-use edisks_geometry::{CellExit, Field, Vec2, time_to_cell_exit, time_to_contact_disk_disk};
+use edisks_geometry::{Field, Vec2, time_to_contact_disk_disk};
 
 use crate::boundary::Boundary;
 use crate::cells::{Grid, Neighbour};
 use crate::disks::Disks;
+use crate::exit::cell_exit;
 use crate::kind::Kind;
 use crate::rules::CollisionRule;
 use crate::{
@@ -138,22 +139,19 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         }
 
         let cell = self.disks.cell[iu];
-        let (r_now, v_now) = self.disks.at(&self.field, iu, now);
         let (lo, hi) = self.grid.bounds(cell);
-        let (dt, exit) = time_to_cell_exit(r_now, v_now, g, lo, hi);
-        let t_exit = now + dt;
-        if t_exit < best_t {
-            let kind = match exit {
-                CellExit::Left => Some(Kind::CrossLeft),
-                CellExit::Right => Some(Kind::CrossRight),
-                CellExit::Down => Some(Kind::CrossDown),
-                CellExit::Up => Some(Kind::CrossUp),
-                CellExit::Never => None,
-            };
-            if let Some(k) = kind {
-                best_t = t_exit;
-                best_kind = k;
-            }
+        if let Some((t, kind)) = cell_exit(
+            self.disks.r[iu],
+            self.disks.v[iu],
+            self.disks.t[iu],
+            g,
+            lo,
+            hi,
+            now,
+        ) && t < best_t
+        {
+            best_t = t;
+            best_kind = kind;
         }
 
         let mut nb = [Neighbour {
