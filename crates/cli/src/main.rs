@@ -1,5 +1,105 @@
-//! The edisks command-line program (being written).
+//! The edisks command-line program.
+//!
+//! `edisks run SCENE` runs a scene file into an output folder (summary.json,
+//! CSV tables, final.xyz, state.json, checkpoint.json); `edisks run --resume
+//! DIR` continues an interrupted run bit for bit. Exit status: 0 done, 1 the
+//! run failed, 2 bad input, 130 interrupted by SIGINT (checkpoint written).
 
-fn main() {
-    println!("edisks {}", env!("CARGO_PKG_VERSION"));
+mod checksum;
+mod csv;
+mod driver;
+mod envelope;
+mod error;
+mod locate;
+mod outdir;
+mod overrides;
+mod progress;
+mod run_file;
+mod scene_file;
+mod signals;
+mod summary;
+mod xyz;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::driver::{Options, Outcome};
+
+/// Event-driven molecular dynamics of inelastic hard disks under gravity.
+/// Reduced units: disk diameter d = mass m = floor temperature kT_w = 1.
+#[derive(Debug, Parser)]
+#[command(name = "edisks", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scene file (or continue a run with --resume DIR).
+    Run(RunArgs),
+}
+
+#[derive(Debug, Args)]
+struct RunArgs {
+    /// The scene file (TOML; see scenes/ for documented examples).
+    #[arg(required_unless_present = "resume", conflicts_with = "resume")]
+    scene: Option<PathBuf>,
+    /// Output folder [default: runs/<scene file stem>].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Override a scene key by its dotted path, e.g. --set gravity.lambda=181.8
+    /// (the value is TOML; a bare word is a string). Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
+    /// Write DIR/checkpoint.json every S wall-clock seconds (overrides
+    /// run.checkpoint_seconds; 0 = after every chunk of events).
+    #[arg(long, value_name = "S")]
+    checkpoint_seconds: Option<f64>,
+    /// Continue the interrupted run in DIR from DIR/checkpoint.json.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "sets"])]
+    resume: Option<PathBuf>,
+    /// Start afresh even if the output folder holds an unfinished run.
+    #[arg(long)]
+    force: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let Command::Run(args) = cli.command;
+    let result = run(args);
+    match result {
+        Ok(Outcome::Complete(line)) => {
+            println!("{line}");
+            ExitCode::from(error::EXIT_OK)
+        }
+        Ok(Outcome::Interrupted(sig)) => ExitCode::from(signals::exit_status(sig)),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(error::exit_status(&e))
+        }
+    }
+}
+
+fn run(args: RunArgs) -> anyhow::Result<Outcome> {
+    let opts = Options {
+        quiet: args.quiet,
+        checkpoint_seconds: args.checkpoint_seconds,
+        force: args.force,
+    };
+    if let Some(dir) = &args.resume {
+        return driver::resume(dir, &opts);
+    }
+    let path = args.scene.expect("clap requires a scene without --resume");
+    let loaded = scene_file::load(&path, &args.sets)?;
+    let out = args.out.unwrap_or_else(|| {
+        let stem = path.file_stem().unwrap_or_default();
+        PathBuf::from("runs").join(stem)
+    });
+    driver::run_new(loaded, &out, &opts)
 }

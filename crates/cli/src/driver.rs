@@ -1,0 +1,470 @@
+//! The run driver: relaxation, then production, advanced in chunks between
+//! which progress, signals and checkpoints are handled.
+//!
+//! Every decision that shapes the trajectory or the measurements is made at
+//! an exact count or time: the phase switch and the end of production are
+//! engine limits (collision counts, absolute times), and chunk boundaries
+//! fall on multiples of `CHUNK` events counted since the start of the run.
+//! So a run continued from any checkpoint takes the same path as one that
+//! was never interrupted, bit for bit.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Result, anyhow};
+use edisks_engine::{EngineError, Limits, Simulation, StartKind, Stop, SystemInfo};
+use edisks_observables::Observables;
+
+use crate::error::input;
+use crate::locate::Source;
+use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, STATE, SUMMARY, Staging};
+use crate::progress::{Progress, Status};
+use crate::run_file::{self, Mark, Phase, RunState};
+use crate::scene_file::{self, LoadedScene, SceneFile};
+use crate::signals::Signals;
+use crate::summary::{self, Inputs};
+
+/// Events per chunk: small enough for a responsive progress bar and Ctrl-C,
+/// large enough that the per-call cost vanishes.
+const CHUNK: u64 = 1 << 16;
+
+/// Options of `edisks run` that are not part of the scene.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Print nothing but errors.
+    pub quiet: bool,
+    /// Checkpoint interval in wall seconds (overrides the scene's).
+    pub checkpoint_seconds: Option<f64>,
+    /// Start afresh over an unfinished run.
+    pub force: bool,
+}
+
+/// How a run ended.
+#[derive(Debug)]
+pub enum Outcome {
+    /// Finished: the one-line result for stdout.
+    Complete(String),
+    /// Stopped by a signal after writing a checkpoint.
+    Interrupted(i32),
+}
+
+type Sim = Box<dyn Simulation<Observables>>;
+
+/// Runs a scene from its start into `dir`.
+pub fn run_new(loaded: LoadedScene, dir: &Path, opts: &Options) -> Result<Outcome> {
+    check_interval(opts.checkpoint_seconds)?;
+    // Read the start state before touching the output folder: a bad state
+    // file is bad input, and leaves nothing behind.
+    let start = match loaded.file.start.kind {
+        StartKind::State => {
+            let file = loaded.file.start.file.clone().unwrap_or_default();
+            let label = format!("{}: start.file = \"{file}\"", loaded.at("start.file"));
+            Some((
+                run_file::read_state(&loaded.folder().join(&file), &label)?,
+                label,
+            ))
+        }
+        _ => None,
+    };
+    let observables = Observables::new(&loaded.file.observables, &loaded.info())
+        .map_err(|e| input(format!("{}: {e}", loaded.at("observables"))))?;
+    let signals = Signals::install()?;
+    let mut progress = Progress::new(opts.quiet);
+    progress.note(&format!(
+        "edisks {}: {} disks, {} -> {}",
+        env!("CARGO_PKG_VERSION"),
+        loaded.resolved.n,
+        loaded.source.label,
+        dir.display()
+    ));
+    let sim = edisks_engine::build(&loaded.scene, start.as_ref().map(|(ck, _)| ck), observables)
+        .map_err(|e| {
+            let state_at = start.as_ref().map(|(_, l)| l.clone());
+            engine_error(e, &loaded, state_at.as_deref())
+        })?;
+    // Only now is the input known good: clear and claim the folder.
+    outdir::prepare_fresh(dir, opts.force)?;
+    let driver = Driver {
+        sim,
+        scene: loaded.file.clone(),
+        scene_path: loaded.source.label.clone(),
+        overrides: loaded.overrides.iter().map(|o| o.display()).collect(),
+        info: loaded.info(),
+        phase: Phase::Relax,
+        production_start: None,
+        wall_before: 0.0,
+        production_wall: 0.0,
+        session_start: Instant::now(),
+        checkpoint_seconds: opts
+            .checkpoint_seconds
+            .or(loaded.file.run.checkpoint_seconds),
+        dir: dir.to_path_buf(),
+        progress,
+        signals,
+        warned: false,
+    };
+    driver.go()
+}
+
+/// Continues the run in `dir` from its checkpoint.
+pub fn resume(dir: &Path, opts: &Options) -> Result<Outcome> {
+    check_interval(opts.checkpoint_seconds)?;
+    let path = dir.join(CHECKPOINT);
+    if !path.is_file() {
+        return Err(input(format!(
+            "{}: no {CHECKPOINT} here: nothing to resume",
+            dir.display()
+        )));
+    }
+    let state = run_file::read_run(&path)?;
+    let label = format!("{} (scene {})", path.display(), state.scene_path);
+    let source = Source {
+        label: label.clone(),
+        text: String::new(),
+    };
+    let loaded = scene_file::validate(
+        state.scene.clone(),
+        source,
+        Vec::new(),
+        Path::new(&state.scene_path),
+    )?;
+    outdir::ensure_writable(dir)?;
+    let signals = Signals::install()?;
+    let mut progress = Progress::new(opts.quiet);
+    progress.note(&format!(
+        "edisks {}: resuming {} in phase {} at t = {}",
+        env!("CARGO_PKG_VERSION"),
+        dir.display(),
+        state.phase.name(),
+        state.engine.time_origin + state.engine.local_time
+    ));
+    let sim = edisks_engine::restore(&loaded.scene, &state.engine, state.observables)
+        .map_err(|e| engine_error(e, &loaded, Some(&label)))?;
+    let driver = Driver {
+        sim,
+        scene: state.scene,
+        scene_path: state.scene_path,
+        overrides: state.overrides,
+        info: loaded.info(),
+        phase: state.phase,
+        production_start: state.production_start,
+        wall_before: state.wall_seconds,
+        production_wall: state.production_wall_seconds,
+        session_start: Instant::now(),
+        checkpoint_seconds: opts.checkpoint_seconds.or(state.checkpoint_seconds),
+        dir: dir.to_path_buf(),
+        progress,
+        signals,
+        warned: false,
+    };
+    driver.go()
+}
+
+fn check_interval(s: Option<f64>) -> Result<()> {
+    match s {
+        Some(s) if !(s.is_finite() && s >= 0.0) => Err(input(format!(
+            "--checkpoint-seconds {s} is out of range: allowed is a finite number >= 0"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Bad input found by the engine is exit 2; a failure of the run is exit 1.
+fn engine_error(e: EngineError, loaded: &LoadedScene, state_at: Option<&str>) -> anyhow::Error {
+    match e {
+        EngineError::Scene(se) => input(format!("{}: {se}", loaded.at(se.key()))),
+        EngineError::State(m) => {
+            let at = state_at
+                .map(str::to_string)
+                .unwrap_or_else(|| loaded.at("start"));
+            input(format!("{at}: state: {m}"))
+        }
+        EngineError::Placement(m) => {
+            let key = ["box.n", "box.layers", "box.packing_fraction", "start.kind"]
+                .into_iter()
+                .find(|k| loaded.source.line_of(k).is_some())
+                .unwrap_or("box");
+            input(format!("{}: initial configuration: {m}", loaded.at(key)))
+        }
+        other => anyhow!(other),
+    }
+}
+
+struct Driver {
+    sim: Sim,
+    scene: SceneFile,
+    scene_path: String,
+    overrides: Vec<String>,
+    info: SystemInfo,
+    phase: Phase,
+    production_start: Option<Mark>,
+    wall_before: f64,
+    production_wall: f64,
+    session_start: Instant,
+    checkpoint_seconds: Option<f64>,
+    dir: PathBuf,
+    progress: Progress,
+    signals: Signals,
+    warned: bool,
+}
+
+impl Driver {
+    fn go(mut self) -> Result<Outcome> {
+        let mut last_checkpoint = Instant::now();
+        loop {
+            match self.phase {
+                Phase::Relax => {
+                    let (until_collisions, until_time) = self.relax_limits();
+                    if until_collisions == u64::MAX && until_time == f64::INFINITY {
+                        self.begin_production();
+                        continue;
+                    }
+                    let stop = self.advance(until_collisions, until_time)?;
+                    if stop != Stop::Events || self.sim.counters().collisions >= until_collisions {
+                        self.begin_production();
+                    }
+                }
+                Phase::Production => {
+                    let (until_collisions, until_time) = self.production_limits();
+                    let t0 = Instant::now();
+                    let stop = self.advance(until_collisions, until_time)?;
+                    self.production_wall += t0.elapsed().as_secs_f64();
+                    if stop != Stop::Events || self.sim.counters().collisions >= until_collisions {
+                        self.phase = Phase::Done;
+                    }
+                }
+                Phase::Done => break,
+            }
+            let status = self.status();
+            self.progress.update(&status);
+            if let Some(sig) = self.signals.received() {
+                return self.interrupt(sig);
+            }
+            if self
+                .checkpoint_seconds
+                .is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s)
+            {
+                self.write_checkpoint()?;
+                last_checkpoint = Instant::now();
+            }
+        }
+        self.finish()
+    }
+
+    fn advance(&mut self, until_collisions: u64, until_time: f64) -> Result<Stop> {
+        let events = self.sim.counters().events;
+        let limits = Limits {
+            max_events: CHUNK - events % CHUNK,
+            until_time,
+            until_collisions,
+        };
+        self.sim.advance(limits).map_err(|e| {
+            self.progress.clear();
+            anyhow!(
+                "{e} (in the {} phase; the last checkpoint, if any, is in {})",
+                self.phase.name(),
+                self.dir.display()
+            )
+        })
+    }
+
+    fn n(&self) -> f64 {
+        self.info.n as f64
+    }
+
+    fn relax_limits(&self) -> (u64, f64) {
+        let run = &self.scene.run;
+        let c = run
+            .relax_collisions_per_particle
+            .map_or(u64::MAX, |c| (c * self.n()).round() as u64);
+        (c, run.relax_time.unwrap_or(f64::INFINITY))
+    }
+
+    fn production_limits(&self) -> (u64, f64) {
+        let run = &self.scene.run;
+        let start = self.production_start.expect("production has a start");
+        let c = run
+            .production_collisions_per_particle
+            .map_or(u64::MAX, |c| {
+                start.counters.collisions + (c * self.n()).round() as u64
+            });
+        let t = run
+            .production_time
+            .map_or(f64::INFINITY, |t| start.time + t);
+        (c, t)
+    }
+
+    fn mark(&self) -> Mark {
+        Mark {
+            time: self.sim.time(),
+            counters: self.sim.counters(),
+            ledger: self.sim.ledger(),
+        }
+    }
+
+    fn begin_production(&mut self) {
+        self.production_start = Some(self.mark());
+        self.sim.start_observing(self.scene.run.sample_interval);
+        self.phase = Phase::Production;
+    }
+
+    fn status(&self) -> Status {
+        let counters = self.sim.counters();
+        let time = self.sim.time();
+        let (c0, t0, (uc, ut)) = match self.phase {
+            Phase::Relax => (0, 0.0, self.relax_limits()),
+            _ => {
+                let s = self.production_start.expect("production has a start");
+                (s.counters.collisions, s.time, self.production_limits())
+            }
+        };
+        let mut fraction: f64 = 0.0;
+        if uc != u64::MAX && uc > c0 {
+            fraction = fraction.max((counters.collisions - c0) as f64 / (uc - c0) as f64);
+        }
+        if ut.is_finite() && ut > t0 {
+            fraction = fraction.max((time - t0) / (ut - t0));
+        }
+        if self.phase == Phase::Done {
+            fraction = 1.0;
+        }
+        Status {
+            phase: self.phase.name(),
+            events: counters.events,
+            collisions: counters.collisions,
+            time,
+            fraction: fraction.clamp(0.0, 1.0),
+        }
+    }
+
+    fn wall_seconds(&self) -> f64 {
+        self.wall_before + self.session_start.elapsed().as_secs_f64()
+    }
+
+    fn run_state(&self) -> RunState {
+        RunState {
+            program_version: env!("CARGO_PKG_VERSION").to_string(),
+            scene_path: self.scene_path.clone(),
+            overrides: self.overrides.clone(),
+            scene: self.scene.clone(),
+            phase: self.phase,
+            production_start: self.production_start,
+            wall_seconds: self.wall_seconds(),
+            production_wall_seconds: self.production_wall,
+            checkpoint_seconds: self.checkpoint_seconds,
+            engine: self.sim.checkpoint(),
+            observables: self.sim.observer().clone(),
+        }
+    }
+
+    /// Writes DIR/checkpoint.json; Ok(false) if the state cannot be stored.
+    fn write_checkpoint(&mut self) -> Result<bool> {
+        match run_file::encode_run(&self.run_state()) {
+            Ok(bytes) => {
+                run_file::write(&self.dir.join(CHECKPOINT), &bytes)?;
+                Ok(true)
+            }
+            Err(e) => {
+                if !self.warned {
+                    self.warned = true;
+                    self.progress.note(&format!(
+                        "warning: no checkpoint written, the run cannot be resumed: {e:#}"
+                    ));
+                }
+                Ok(false)
+            }
+        }
+    }
+
+    fn summary(&self, complete: bool, files: Vec<String>) -> Result<Vec<u8>> {
+        let obs = self.sim.observer();
+        let s = summary::summarise(Inputs {
+            complete,
+            phase: self.phase,
+            scene_file: &self.scene_path,
+            overrides: &self.overrides,
+            scene: &self.scene,
+            n: self.info.n,
+            g: self.info.g,
+            periodic_y: self.info.periodic_y,
+            end: self.mark(),
+            production_start: self.production_start,
+            wall_seconds: self.wall_seconds(),
+            production_wall_seconds: self.production_wall,
+            estimates: obs.estimates(),
+            audit: self.sim.audit(),
+            files,
+        });
+        let mut bytes = serde_json::to_vec_pretty(&s)?;
+        bytes.push(b'\n');
+        Ok(bytes)
+    }
+
+    fn interrupt(mut self, sig: i32) -> Result<Outcome> {
+        let saved = self.write_checkpoint()?;
+        let files = if saved {
+            vec![CHECKPOINT.to_string()]
+        } else {
+            Vec::new()
+        };
+        let bytes = self.summary(false, files)?;
+        run_file::write(&self.dir.join(SUMMARY), &bytes)?;
+        self.progress.clear();
+        if !saved {
+            self.progress
+                .note("interrupted: the state could not be saved; the run cannot be resumed");
+        } else {
+            self.progress.note(&format!(
+                "interrupted by {} in the {} phase at t = {}: checkpoint written; continue with\n  edisks run --resume {}",
+                crate::signals::name(sig),
+                self.phase.name(),
+                self.sim.time(),
+                self.dir.display()
+            ));
+        }
+        Ok(Outcome::Interrupted(sig))
+    }
+
+    fn finish(mut self) -> Result<Outcome> {
+        self.progress.clear();
+        let mut staging = Staging::new(&self.dir);
+        for table in self.sim.observer().tables() {
+            let name = crate::csv::file_name(&table.name);
+            if [SUMMARY, STATE, FINAL_XYZ, CHECKPOINT].contains(&name.as_str()) {
+                continue;
+            }
+            staging.write(&name, crate::csv::to_csv(&table).as_bytes())?;
+        }
+        let (positions, velocities, _) = self.sim.snapshot();
+        let xyz = crate::xyz::frame(&self.info, self.sim.time(), &positions, &velocities);
+        staging.write(FINAL_XYZ, xyz.as_bytes())?;
+        match run_file::encode_state(&self.sim.checkpoint()) {
+            Ok(bytes) => staging.write(STATE, &bytes)?,
+            Err(e) => self
+                .progress
+                .note(&format!("warning: {STATE} not written: {e:#}")),
+        }
+        let saved = self.write_checkpoint()?;
+        let mut files: Vec<String> = staging.names().to_vec();
+        if saved {
+            files.push(CHECKPOINT.to_string());
+        }
+        staging.commit()?;
+        let bytes = self.summary(true, files)?;
+        run_file::write(&self.dir.join(SUMMARY), &bytes)?;
+        let c = self.sim.counters();
+        let start = self.production_start.map_or(0, |m| m.counters.collisions);
+        let prod = c.collisions - start;
+        let wall = self.wall_seconds();
+        Ok(Outcome::Complete(format!(
+            "{}: {} disks, {} collisions ({:.4} per disk) over t = {} in {:.1} s; results in {}",
+            self.scene_path,
+            self.info.n,
+            prod,
+            prod as f64 / self.n(),
+            self.sim.time() - self.production_start.map_or(0.0, |m| m.time),
+            wall,
+            self.dir.join(SUMMARY).display()
+        )))
+    }
+}

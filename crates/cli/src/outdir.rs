@@ -1,0 +1,127 @@
+//! The output folder: made and probed before anything runs, cleared of an
+//! earlier run's results, and written so that results appear only when
+//! complete (temporary names, renamed at the end).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+
+use crate::envelope::{tmp_path, write_atomic};
+use crate::error::input;
+
+/// The checkpoint of a run.
+pub const CHECKPOINT: &str = "checkpoint.json";
+/// The headline numbers (written last: its presence marks the end).
+pub const SUMMARY: &str = "summary.json";
+/// The final engine state.
+pub const STATE: &str = "state.json";
+/// The final snapshot.
+pub const FINAL_XYZ: &str = "final.xyz";
+
+/// Creates `dir` if needed and proves it is writable by writing a probe file.
+pub fn ensure_writable(dir: &Path) -> Result<()> {
+    let fail = |e: std::io::Error| {
+        input(format!(
+            "{}: the output folder is not writable: {e}",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(dir).map_err(fail)?;
+    let probe = dir.join(".edisks-write-probe");
+    std::fs::write(&probe, b"probe").map_err(fail)?;
+    std::fs::remove_file(&probe).map_err(fail)?;
+    Ok(())
+}
+
+/// Gets `dir` ready for a new run: refuses to overwrite an unfinished run
+/// (unless `force`), then removes the results of an earlier one, so that
+/// an interrupted new run cannot leave old files that look like its results.
+pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
+    ensure_writable(dir)?;
+    let previous = read_summary(dir);
+    let complete = previous
+        .as_ref()
+        .and_then(|s| s.get("complete"))
+        .and_then(serde_json::Value::as_bool)
+        == Some(true);
+    if dir.join(CHECKPOINT).exists() && !complete && !force {
+        return Err(input(format!(
+            "{}: holds an unfinished run; continue it with `edisks run --resume {}`, \
+             or pass --force to start afresh (its checkpoint is then lost)",
+            dir.display(),
+            dir.display()
+        )));
+    }
+    let mut names: Vec<String> = [CHECKPOINT, SUMMARY, STATE, FINAL_XYZ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    if let Some(files) = previous
+        .as_ref()
+        .and_then(|s| s.get("files"))
+        .and_then(serde_json::Value::as_array)
+    {
+        names.extend(files.iter().filter_map(|f| f.as_str().map(str::to_string)));
+    }
+    for name in names {
+        // Only plain names inside dir: never follow a path out of it.
+        if name.contains(['/', '\\']) || name.starts_with('.') {
+            continue;
+        }
+        let path = dir.join(&name);
+        for p in [tmp_path(&path), path] {
+            if p.is_file() {
+                std::fs::remove_file(&p).map_err(|e| {
+                    input(format!("{}: cannot remove an old result: {e}", p.display()))
+                })?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn read_summary(dir: &Path) -> Option<serde_json::Value> {
+    let text = std::fs::read(dir.join(SUMMARY)).ok()?;
+    serde_json::from_slice(&text).ok()
+}
+
+/// Result files written under temporary names, renamed together.
+#[derive(Debug)]
+pub struct Staging {
+    dir: PathBuf,
+    staged: Vec<String>,
+}
+
+impl Staging {
+    /// Stages files in `dir`.
+    pub fn new(dir: &Path) -> Self {
+        Staging {
+            dir: dir.to_path_buf(),
+            staged: Vec::new(),
+        }
+    }
+
+    /// Writes `name.tmp` (durably).
+    pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        let path = self.dir.join(name);
+        let tmp = tmp_path(&path);
+        write_atomic(&tmp, bytes)?;
+        self.staged.push(name.to_string());
+        Ok(())
+    }
+
+    /// The names staged so far.
+    pub fn names(&self) -> &[String] {
+        &self.staged
+    }
+
+    /// Renames every staged file to its final name.
+    pub fn commit(self) -> Result<()> {
+        for name in &self.staged {
+            let path = self.dir.join(name);
+            std::fs::rename(tmp_path(&path), &path)
+                .map_err(|e| anyhow::anyhow!("renaming {}: {e}", path.display()))?;
+        }
+        Ok(())
+    }
+}

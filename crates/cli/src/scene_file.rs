@@ -1,0 +1,355 @@
+//! Scene files: TOML that maps onto [`SceneFile`], with `--set` overrides,
+//! checked completely (syntax, unknown keys, types, ranges) before anything
+//! runs, every error naming the file, the key and its line.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use edisks_engine::{
+    BoxKind, BoxSpec, CollisionSpec, GravitySpec, Resolved, RunSpec, Scene, SceneError, StartSpec,
+    SystemInfo,
+};
+use edisks_observables::{Observables, ObservablesSpec};
+use serde::{Deserialize, Serialize};
+use toml::{Table, Value};
+
+use crate::error::input;
+use crate::locate::Source;
+use crate::overrides::Override;
+
+/// A scene file: the engine's scene sections plus the observables.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// The container and the disks.
+    #[serde(rename = "box")]
+    pub domain: BoxSpec,
+    /// The field; absent means none.
+    #[serde(default)]
+    pub gravity: Option<GravitySpec>,
+    /// Disk-disk collisions.
+    #[serde(default)]
+    pub collisions: CollisionSpec,
+    /// The initial state.
+    #[serde(default)]
+    pub start: StartSpec,
+    /// Lengths, sampling, seed.
+    #[serde(default)]
+    pub run: RunSpec,
+    /// What to measure.
+    #[serde(default)]
+    pub observables: ObservablesSpec,
+}
+
+impl SceneFile {
+    /// The engine's part.
+    pub fn scene(&self) -> Scene {
+        Scene {
+            domain: self.domain.clone(),
+            gravity: self.gravity.clone(),
+            collisions: self.collisions.clone(),
+            start: self.start.clone(),
+            run: self.run.clone(),
+        }
+    }
+}
+
+/// A scene file read, overridden and validated.
+#[derive(Clone, Debug)]
+pub struct LoadedScene {
+    /// The scene as run (after overrides).
+    pub file: SceneFile,
+    /// Its engine part.
+    pub scene: Scene,
+    /// The geometry it resolves to.
+    pub resolved: Resolved,
+    /// The source text, for pointing at lines.
+    pub source: Source,
+    /// The overrides applied.
+    pub overrides: Vec<Override>,
+    /// The scene file's path.
+    pub path: PathBuf,
+}
+
+impl LoadedScene {
+    /// Where `key` came from: `file:line`, or the override that set it.
+    pub fn at(&self, key: &str) -> String {
+        locate(&self.source, &self.overrides, key)
+    }
+
+    /// The folder that relative paths in the scene are relative to.
+    pub fn folder(&self) -> PathBuf {
+        self.path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    }
+
+    /// The facts observers need, as the engine will report them.
+    pub fn info(&self) -> SystemInfo {
+        system_info(&self.scene, &self.resolved)
+    }
+}
+
+/// The engine's [`SystemInfo`] for a resolved scene (needed to make the
+/// observers before the system exists).
+pub fn system_info(scene: &Scene, r: &Resolved) -> SystemInfo {
+    SystemInfo {
+        n: r.n,
+        width: r.width,
+        height: r.height,
+        g: r.g,
+        diameter: 1.0,
+        mass: 1.0,
+        periodic_y: scene.domain.kind == BoxKind::Periodic,
+    }
+}
+
+fn locate(source: &Source, overrides: &[Override], key: &str) -> String {
+    // The last override wins, as in apply order.
+    match overrides.iter().rev().find(|o| o.covers(key)) {
+        Some(o) => format!("{} (--set {})", source.label, o.display()),
+        None => source.at(key),
+    }
+}
+
+/// Reads `path`, applies `sets` and validates everything.
+pub fn load(path: &Path, sets: &[String]) -> Result<LoadedScene> {
+    let label = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("{label}: cannot read the scene file: {e}")))?;
+    let source = Source { label, text };
+    let overrides = sets
+        .iter()
+        .map(|s| Override::parse(s))
+        .collect::<Result<Vec<_>>>()?;
+    let mut table: Table = toml::from_str(&source.text).map_err(|e| {
+        let at = match e.span() {
+            Some(span) => format!("{}:{}", source.label, source.line_at(span.start)),
+            None => source.label.clone(),
+        };
+        input(format!("{at}: invalid TOML: {}", e.message().trim()))
+    })?;
+    for o in &overrides {
+        o.apply(&mut table)?;
+    }
+    let file = deserialize(&table, &source, &overrides)?;
+    validate(file, source, overrides, path)
+}
+
+/// Validates a scene file that is already typed (e.g. from a checkpoint).
+pub fn validate(
+    file: SceneFile,
+    source: Source,
+    overrides: Vec<Override>,
+    path: &Path,
+) -> Result<LoadedScene> {
+    let scene = file.scene();
+    let at = |key: &str| locate(&source, &overrides, key);
+    let resolved = scene
+        .resolve()
+        .map_err(|e: SceneError| input(format!("{}: {e}", at(e.key()))))?;
+    let run = &file.run;
+    if run.production_collisions_per_particle.is_none() && run.production_time.is_none() {
+        return Err(input(format!(
+            "{}: missing key run.production_collisions_per_particle or run.production_time \
+             (the length of the measured part of the run)",
+            at("run")
+        )));
+    }
+    if let Err(e) = Observables::new(&file.observables, &system_info(&scene, &resolved)) {
+        // The message starts with the dotted key it names.
+        let msg = e.to_string();
+        let key = msg
+            .split_whitespace()
+            .next()
+            .filter(|k| k.starts_with("observables"))
+            .unwrap_or("observables");
+        return Err(input(format!("{}: {msg}", at(key))));
+    }
+    Ok(LoadedScene {
+        file,
+        scene,
+        resolved,
+        source,
+        overrides,
+        path: path.to_path_buf(),
+    })
+}
+
+fn deserialize(table: &Table, source: &Source, overrides: &[Override]) -> Result<SceneFile> {
+    let file: SceneFile = Value::Table(table.clone()).try_into().map_err(|e| {
+        let (key, message) = describe_de_error(&e);
+        let at = locate(source, overrides, &key);
+        if key.is_empty() {
+            input(format!("{at}: {message}"))
+        } else {
+            input(format!("{at}: {key}: {message}"))
+        }
+    })?;
+    // serde ignores extra keys in some places despite deny_unknown_fields
+    // (e.g. the unit variant `box.floor.rule = "specular"`): every key of the
+    // input must survive a round trip, or it was not understood.
+    let echo = Table::try_from(&file).map_err(|e| anyhow::anyhow!("scene echo: {e}"))?;
+    if let Some(key) = first_ignored_key(table, &echo, "") {
+        let at = locate(source, overrides, &key);
+        return Err(input(format!(
+            "{at}: {key}: unknown key (not used by this scene)"
+        )));
+    }
+    Ok(file)
+}
+
+/// The dotted key a deserialisation error is about, and its message.
+/// toml reports the path only in its Display form ("... in `a.b`").
+fn describe_de_error(e: &toml::de::Error) -> (String, String) {
+    let message = e.message().trim().to_string();
+    let shown = e.to_string();
+    let mut key = shown
+        .lines()
+        .rev()
+        .find_map(|l| l.trim().strip_prefix("in `")?.strip_suffix('`'))
+        .unwrap_or("")
+        .to_string();
+    for prefix in ["unknown field `", "missing field `"] {
+        if let Some(rest) = message.strip_prefix(prefix)
+            && let Some((field, _)) = rest.split_once('`')
+        {
+            key = if key.is_empty() {
+                field.to_string()
+            } else {
+                format!("{key}.{field}")
+            };
+        }
+    }
+    (key, message)
+}
+
+fn first_ignored_key(input: &Table, echo: &Table, prefix: &str) -> Option<String> {
+    for (k, v) in input {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match (v, echo.get(k)) {
+            (_, None) => return Some(path),
+            (Value::Table(a), Some(Value::Table(b))) => {
+                if let Some(found) = first_ignored_key(a, b, &path) {
+                    return Some(found);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load_text(text: &str, sets: &[&str]) -> Result<LoadedScene> {
+        let dir = std::env::temp_dir().join(format!("edisks-scene-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("{:x}.toml", fnv(text, sets)));
+        std::fs::write(&path, text).unwrap();
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let r = load(&path, &sets);
+        std::fs::remove_file(&path).ok();
+        r
+    }
+
+    fn fnv(text: &str, sets: &[&str]) -> u64 {
+        crate::checksum::fnv1a64(format!("{text}{sets:?}").as_bytes())
+    }
+
+    const GOOD: &str = "[box]\nwidth = 10\nlayers = 2\n\n[gravity]\nlambda = 25\n\n[collisions]\nrestitution = 0.9\n\n[run]\nproduction_time = 10\n";
+
+    fn msg(r: Result<LoadedScene>) -> String {
+        let e = r.unwrap_err();
+        assert_eq!(crate::error::exit_status(&e), 2, "{e}");
+        e.to_string()
+    }
+
+    #[test]
+    fn a_good_scene_loads_and_overrides_apply() {
+        let s = load_text(GOOD, &["gravity.lambda=50", "box.floor.rule=specular"]).unwrap();
+        assert_eq!(s.resolved.n, 20);
+        assert!((s.resolved.g - 0.02).abs() < 1e-15);
+        assert_eq!(s.file.domain.floor, edisks_engine::FloorSpec::Specular);
+    }
+
+    #[test]
+    fn out_of_range_names_file_line_key_and_range() {
+        let m = msg(load_text(&GOOD.replace("0.9", "1.5"), &[]));
+        assert!(
+            m.ends_with(".toml:9: collisions.restitution = 1.5 is out of range: allowed is (0, 1]"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn an_override_is_named_instead_of_a_line() {
+        let m = msg(load_text(GOOD, &["collisions.restitution=0"]));
+        assert!(
+            m.contains("(--set collisions.restitution=0): collisions.restitution = 0"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn unknown_keys_are_refused_with_their_line() {
+        let m = msg(load_text(
+            &GOOD.replace("layers = 2", "layers = 2\nlayer = 3"),
+            &[],
+        ));
+        assert!(
+            m.contains(".toml:4: box.layer: unknown field `layer`"),
+            "{m}"
+        );
+        let m = msg(load_text(
+            &format!("{GOOD}[box.floor]\nrule = \"specular\"\ntemperature = 2\n"),
+            &[],
+        ));
+        assert!(
+            m.contains(".toml:16: box.floor.temperature: unknown key"),
+            "{m}"
+        );
+        let m = msg(load_text(GOOD, &["run.sed=3"]));
+        assert!(
+            m.contains("(--set run.sed=3): run.sed: unknown field"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn wrong_types_are_refused_with_their_line() {
+        let m = msg(load_text(
+            &GOOD.replace("lambda = 25", "lambda = \"big\""),
+            &[],
+        ));
+        assert!(
+            m.contains(".toml:6: gravity.lambda: invalid type: string \"big\""),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn syntax_errors_have_a_line() {
+        let m = msg(load_text(
+            &GOOD.replace("lambda = 25", "lambda = = 25"),
+            &[],
+        ));
+        assert!(m.contains(".toml:6: invalid TOML"), "{m}");
+    }
+
+    #[test]
+    fn a_run_needs_a_production_length() {
+        let m = msg(load_text(
+            &GOOD.replace("production_time = 10", "seed = 2"),
+            &[],
+        ));
+        assert!(m.contains(".toml:11: missing key run.production"), "{m}");
+    }
+}

@@ -1,0 +1,64 @@
+//! Extended XYZ snapshots (OVITO, ASE and friends read them).
+
+use std::fmt::Write;
+
+use edisks_engine::SystemInfo;
+use edisks_geometry::Vec2;
+
+/// One frame: N lines `D x y 0 vx vy 0 0.5` under an extended-XYZ header.
+/// The cell is L_x by L_y (an open column uses the highest centre + 1, so
+/// the cell holds every disk); z is 0 and the cell's third axis is 1.
+pub fn frame(info: &SystemInfo, time: f64, positions: &[Vec2], velocities: &[Vec2]) -> String {
+    let ly = if info.height.is_finite() {
+        if info.periodic_y {
+            info.height
+        } else {
+            // A lid's centre height: the lid itself is half a diameter above.
+            info.height + 0.5 * info.diameter
+        }
+    } else {
+        positions.iter().map(|p| p.y).fold(0.0, f64::max) + info.diameter
+    };
+    let mut s = String::with_capacity(64 * (positions.len() + 2));
+    let _ = writeln!(s, "{}", positions.len());
+    let _ = writeln!(
+        s,
+        "Lattice=\"{} 0 0 0 {} 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 \
+         Time={} pbc=\"T {} F\"",
+        info.width,
+        ly,
+        time,
+        if info.periodic_y { "T" } else { "F" }
+    );
+    let radius = 0.5 * info.diameter;
+    for (p, v) in positions.iter().zip(velocities) {
+        let _ = writeln!(s, "D {} {} 0 {} {} 0 {radius}", p.x, p.y, v.x, v.y);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_and_lines_follow_the_extended_xyz_layout() {
+        let info = SystemInfo {
+            n: 2,
+            width: 4.0,
+            height: f64::INFINITY,
+            g: 0.01,
+            diameter: 1.0,
+            mass: 1.0,
+            periodic_y: false,
+        };
+        let p = [Vec2::new(0.5, 0.5), Vec2::new(2.0, 3.25)];
+        let v = [Vec2::new(1.0, -1.0), Vec2::new(0.0, 0.5)];
+        let f = frame(&info, 12.5, &p, &v);
+        let lines: Vec<&str> = f.lines().collect();
+        assert_eq!(lines.len(), 4);
+        assert_eq!(lines[0], "2");
+        assert!(lines[1].starts_with("Lattice=\"4 0 0 0 4.25 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=12.5"));
+        assert_eq!(lines[3], "D 2 3.25 0 0 0.5 0 0.5");
+    }
+}
