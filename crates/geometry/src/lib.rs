@@ -4,10 +4,11 @@
 //! no field, parabolas under uniform gravity, and the times at which a disk
 //! meets another disk, the floor, or an edge of its cell. Every contact time is
 //! the root of a quadratic solved in cancellation-free form, so the answers are
-//! exact to a few ulps in well-conditioned cases and never NaN, never in the
-//! past, and never miss a contact in the hard ones (grazing, parallel, huge
-//! coordinates, tiny gravity). It knows nothing of particles, queues, walls or
-//! randomness, and depends on no other crate of edisks.
+//! exact to a few ulps in well-conditioned cases and never NaN (for finite
+//! input), never in the past, and never miss a contact beyond round-off in the
+//! hard ones (grazing, parallel, huge coordinates, tiny gravity). It knows
+//! nothing of particles, queues, walls or randomness, and depends on no other
+//! crate of edisks.
 
 mod cell_exit;
 mod contact_disk_disk;
