@@ -27,15 +27,15 @@ pub(crate) fn audit<F: Field, B: Boundary, C: CollisionRule, O: Observer>(
         shift: Vec2::zeros(),
     }; 9];
     for i in 0..n as u32 {
-        let k = s.grid.neighbours(s.disks.cell[i as usize], &mut nb);
+        let k = s.grid.neighbours(s.disks.d[i as usize].cell, &mut nb);
         for nbr in &nb[..k] {
-            let mut j = s.grid.first(nbr.cell);
+            let mut j = s.grid.head(nbr.cell);
             while j != u32::MAX {
                 if j > i || (j == i && nbr.shift != Vec2::zeros()) {
                     let d = r[i as usize] - (r[j as usize] + nbr.shift);
                     min_d2 = min_d2.min(d.norm_squared());
                 }
-                j = s.grid.next_of(j);
+                j = s.disks.d[j as usize].next;
             }
         }
     }
@@ -59,7 +59,7 @@ pub(crate) fn audit<F: Field, B: Boundary, C: CollisionRule, O: Observer>(
     let g_impulse = -(n as f64) * s.field.g() * (s.origin + t);
     let px = l.initial_momentum[0] + l.wall_impulse[0];
     let py = l.initial_momentum[1] + l.wall_impulse[1] + g_impulse;
-    let mut p_scale: f64 = (0..n).map(|i| s.disks.v[i].norm()).sum::<f64>();
+    let mut p_scale: f64 = (0..n).map(|i| s.disks.d[i].v.norm()).sum::<f64>();
     p_scale = p_scale
         .max(l.wall_impulse[0].abs() + l.wall_impulse[1].abs())
         .max(g_impulse.abs())

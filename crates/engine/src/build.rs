@@ -38,13 +38,13 @@ pub fn build<O: Observer + Send + 'static>(
     let res = scene.resolve()?;
     let mut rng = rng_from_seed(scene.run.seed);
     let Placement { r, v } = place(scene, &res, start, &mut rng)?;
-    let disks = Disks {
-        r,
-        v,
-        t: vec![0.0; res.n],
-        image: vec![0; res.n],
-        cell: vec![0; res.n],
-    };
+    let disks = Disks::new(
+        &r,
+        &v,
+        &vec![0.0; res.n],
+        vec![0; res.n],
+        &vec![u32::MAX; res.n],
+    );
     let info = info_of(scene, &res);
     let parts = Parts {
         res,
@@ -99,19 +99,22 @@ pub fn restore<O: Observer + Send + 'static>(
             "the checkpoint and the scene disagree on the TC model".into(),
         ));
     }
-    let disks = Disks {
-        r: ck.disks.iter().map(|d| Vec2::new(d.r[0], d.r[1])).collect(),
-        v: ck.disks.iter().map(|d| Vec2::new(d.v[0], d.v[1])).collect(),
-        t: ck.disks.iter().map(|d| d.t).collect(),
-        image: ck.disks.iter().map(|d| d.image).collect(),
-        cell: ck.disks.iter().map(|d| d.cell).collect(),
-    };
-    let finite = disks
-        .r
+    let r: Vec<Vec2> = ck.disks.iter().map(|d| Vec2::new(d.r[0], d.r[1])).collect();
+    let v: Vec<Vec2> = ck.disks.iter().map(|d| Vec2::new(d.v[0], d.v[1])).collect();
+    let t: Vec<f64> = ck.disks.iter().map(|d| d.t).collect();
+    let cell: Vec<u32> = ck.disks.iter().map(|d| d.cell).collect();
+    let finite = r
         .iter()
-        .chain(&disks.v)
+        .chain(&v)
         .all(|p| p.x.is_finite() && p.y.is_finite())
-        && disks.t.iter().all(|t| t.is_finite());
+        && t.iter().all(|t| t.is_finite());
+    let disks = Disks::new(
+        &r,
+        &v,
+        &t,
+        ck.disks.iter().map(|d| d.image).collect(),
+        &cell,
+    );
     if !finite {
         return Err(EngineError::State(
             "the checkpoint holds non-finite values".into(),
@@ -234,26 +237,19 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
         h.max(2.0)
     };
     let periodic_height = info.periodic_y.then_some(res.height);
-    let mut grid = Grid::new(
-        res.n,
-        res.width,
-        periodic_height,
-        grid_height,
-        scene.run.cell_size,
-    );
-    if resume.is_none() {
-        for i in 0..disks.len() {
-            disks.cell[i] = grid.cell_of(disks.r[i]);
-        }
-    }
+    let mut grid = Grid::new(res.width, periodic_height, grid_height, scene.run.cell_size);
     for i in 0..disks.len() {
-        if disks.cell[i] as usize >= (grid.nx * grid.ny) as usize {
+        let cell = if resume.is_none() {
+            grid.cell_of(disks.d[i].r)
+        } else {
+            disks.d[i].cell
+        };
+        if cell as usize >= (grid.nx * grid.ny) as usize {
             return Err(EngineError::State(format!(
-                "disk {i} lies in cell {} outside the grid",
-                disks.cell[i]
+                "disk {i} lies in cell {cell} outside the grid"
             )));
         }
-        grid.insert(i as u32, disks.cell[i]);
+        disks.link(grid.head_mut(cell), i as u32, cell);
     }
     let mut sys = System::assemble(
         field,

@@ -8,7 +8,7 @@
 
 use edisks_geometry::Vec2;
 
-const NONE: u32 = u32::MAX;
+use crate::disks::NONE;
 
 /// A neighbour cell of a disk's cell, with the image shift to apply to the
 /// positions of the disks in it.
@@ -28,21 +28,13 @@ pub(crate) struct Grid {
     /// Periodic height (periodic box) or None (column).
     pub periodic_height: Option<f64>,
     head: Vec<u32>,
-    next: Vec<u32>,
-    prev: Vec<u32>,
 }
 
 impl Grid {
     /// A grid for a box of `width` and either a periodic `height` or a
     /// column whose grid spans `[0, grid_height)` (top row extended to
     /// infinity). Cells are at least `cell_min` wide.
-    pub fn new(
-        n: usize,
-        width: f64,
-        periodic_height: Option<f64>,
-        grid_height: f64,
-        cell_min: f64,
-    ) -> Self {
+    pub fn new(width: f64, periodic_height: Option<f64>, grid_height: f64, cell_min: f64) -> Self {
         let nx = ((width / cell_min).floor() as u32).max(1);
         let wx = width / nx as f64;
         let (ny, wy) = match periodic_height {
@@ -63,8 +55,6 @@ impl Grid {
             width,
             periodic_height,
             head: vec![NONE; (nx * ny) as usize],
-            next: vec![NONE; n],
-            prev: vec![NONE; n],
         }
     }
 
@@ -102,52 +92,83 @@ impl Grid {
         (Vec2::new(lo_x, lo_y), Vec2::new(hi_x, hi_y))
     }
 
-    pub fn insert(&mut self, i: u32, cell: u32) {
-        let h = self.head[cell as usize];
-        self.next[i as usize] = h;
-        self.prev[i as usize] = NONE;
-        if h != NONE {
-            self.prev[h as usize] = i;
-        }
-        self.head[cell as usize] = i;
-    }
-
-    pub fn remove(&mut self, i: u32, cell: u32) {
-        let (p, n) = (self.prev[i as usize], self.next[i as usize]);
-        if p == NONE {
-            self.head[cell as usize] = n;
-        } else {
-            self.next[p as usize] = n;
-        }
-        if n != NONE {
-            self.prev[n as usize] = p;
-        }
-    }
-
-    /// First disk of a cell's list.
-    #[inline]
-    pub fn first(&self, cell: u32) -> u32 {
+    /// The head of a cell's list.
+    #[inline(always)]
+    pub fn head(&self, cell: u32) -> u32 {
         self.head[cell as usize]
     }
 
-    /// Next disk in the same cell's list.
-    #[inline]
-    pub fn next_of(&self, i: u32) -> u32 {
-        self.next[i as usize]
+    /// The head of a cell's list, to relink it.
+    pub fn head_mut(&mut self, cell: u32) -> &mut u32 {
+        &mut self.head[cell as usize]
+    }
+
+    /// Cell index from column and row.
+    #[inline(always)]
+    pub fn index(&self, cx: u32, cy: u32) -> u32 {
+        cy * self.nx + cx
     }
 
     /// The (up to) nine cells around `cell`, with the image shift of each.
     /// Fewer at a column's bottom and top rows.
+    #[inline]
     pub fn neighbours(&self, cell: u32, out: &mut [Neighbour; 9]) -> usize {
+        let (nx, ny) = (self.nx, self.ny);
+        let cx = cell % nx;
+        let cy = cell / nx;
+        if cx >= 1 && cx + 1 < nx && cy >= 1 && cy + 1 < ny {
+            // Interior: no images, no clipping.
+            let mut k = 0;
+            for base in [cell - nx, cell, cell + nx] {
+                for c in [base - 1, base, base + 1] {
+                    out[k] = Neighbour {
+                        cell: c,
+                        shift: Vec2::zeros(),
+                    };
+                    k += 1;
+                }
+            }
+            return 9;
+        }
+        self.stencil(cell, -1, 1, -1, 1, out)
+    }
+
+    /// The three cells that become adjacent when a disk enters `cell`
+    /// moving in direction (dx, dy) (one of them zero): the far column or row
+    /// of the new 3 x 3 stencil. Their (cell, image) pairs are never in the
+    /// old stencil, whatever the grid size.
+    #[inline]
+    pub fn leading_edge(&self, cell: u32, dx: i64, dy: i64, out: &mut [Neighbour; 9]) -> usize {
+        if dx != 0 {
+            self.stencil(cell, dx, dx, -1, 1, out)
+        } else {
+            self.stencil(cell, -1, 1, dy, dy, out)
+        }
+    }
+
+    /// Cells at column offsets `x0..=x1` and row offsets `y0..=y1` of
+    /// `cell`, with image shifts, in a fixed order.
+    #[inline]
+    fn stencil(
+        &self,
+        cell: u32,
+        x0: i64,
+        x1: i64,
+        y0: i64,
+        y1: i64,
+        out: &mut [Neighbour; 9],
+    ) -> usize {
         let cx = (cell % self.nx) as i64;
         let cy = (cell / self.nx) as i64;
         let (nx, ny) = (self.nx as i64, self.ny as i64);
         let mut k = 0;
-        for dy in -1..=1i64 {
+        for dy in y0..=y1 {
             let mut y = cy + dy;
             let mut sy = 0.0;
             match self.periodic_height {
                 Some(h) => {
+                    // With fewer than 3 rows a row is visited again with another
+                    // image shift: that is right, it holds other images.
                     if y < 0 {
                         y += ny;
                         sy = -h;
@@ -155,8 +176,6 @@ impl Grid {
                         y -= ny;
                         sy = h;
                     }
-                    // A periodic direction with fewer than 3 cells would visit a row twice with different
-                    // shifts: that is right (two images), and with 1 row the same row thrice.
                 }
                 None => {
                     if y < 0 || y >= ny {
@@ -164,7 +183,7 @@ impl Grid {
                     }
                 }
             }
-            for dx in -1..=1i64 {
+            for dx in x0..=x1 {
                 let mut x = cx + dx;
                 let mut sx = 0.0;
                 if x < 0 {

@@ -69,12 +69,15 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static> Simu
             local_time: self.now,
             next_rebase: self.next_rebase,
             disks: (0..d.len())
-                .map(|i| DiskState {
-                    r: [d.r[i].x, d.r[i].y],
-                    v: [d.v[i].x, d.v[i].y],
-                    t: d.t[i],
-                    image: d.image[i],
-                    cell: d.cell[i],
+                .map(|i| {
+                    let di = &d.d[i];
+                    DiskState {
+                        r: [di.r.x, di.r.y],
+                        v: [di.v.x, di.v.y],
+                        t: di.t,
+                        image: d.image[i],
+                        cell: di.cell,
+                    }
                 })
                 .collect(),
             last_collision: self.rule.last_collisions(),

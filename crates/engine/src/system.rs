@@ -7,7 +7,7 @@ use edisks_geometry::{Field, Vec2, time_to_contact_disk_disk};
 
 use crate::boundary::Boundary;
 use crate::cells::{Grid, Neighbour};
-use crate::disks::Disks;
+use crate::disks::{BestPair, Disks, NONE};
 use crate::exit::cell_exit;
 use crate::kind::Kind;
 use crate::rules::CollisionRule;
@@ -16,8 +16,6 @@ use crate::{
 };
 
 pub(crate) type Scheduler = LazyScheduler<Kind, CalendarQueue<Event<Kind>>>;
-
-const NONE: u32 = u32::MAX;
 
 /// Events between two checks for inelastic collapse.
 const COLLAPSE_WINDOW: u64 = 1 << 20;
@@ -102,87 +100,140 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         }
     }
 
-    /// Contact time (local) of the pair, as a pure function of the two
-    /// delayed states: computed with the lower index first so that both
-    /// disks predict the very same bits, which makes restarts bit-identical.
+    /// Contact time (local) of the pair, or None if none before `horizon`;
+    /// a pure function of the two delayed states, computed with the lower
+    /// index first so that both disks predict the very same bits (which makes
+    /// restarts bit-identical).
     #[inline(always)]
-    fn pair_time(&self, i: u32, j: u32, shift_j: Vec2) -> Option<f64> {
+    fn pair_time(&self, i: u32, j: u32, shift_j: Vec2, horizon: f64) -> Option<f64> {
         let (a, b, s) = if i < j {
             (i as usize, j as usize, shift_j)
         } else {
             (j as usize, i as usize, -shift_j)
         };
-        let d = &self.disks;
-        let t0 = d.t[a].max(d.t[b]);
-        let (ra, va) = d.at(&self.field, a, t0);
-        let (rb, vb) = d.at(&self.field, b, t0);
-        let dr = ra - (rb + s);
-        let dv = va - vb;
+        let (da, db) = (&self.disks.d[a], &self.disks.d[b]);
+        // At the later of the two state times only the earlier disk moves.
+        let (t0, dr, dv) = if da.t >= db.t {
+            let (rb, vb) = db.at(&self.field, da.t);
+            (da.t, da.r - (rb + s), da.v - vb)
+        } else {
+            let (ra, va) = da.at(&self.field, db.t);
+            (db.t, ra - (db.r + s), va - db.v)
+        };
+        // Cheap rejections before the square root: receding pairs, and pairs
+        // that cannot touch before the best event found so far (the smaller
+        // root is at least c / (2 |b|)).
+        let bq = dr.dot(&dv);
+        if bq >= 0.0 {
+            return None;
+        }
+        let c = dr.norm_squared() - 1.0;
+        if c > -2.0 * bq * (horizon - t0) {
+            return None;
+        }
         time_to_contact_disk_disk(dr, dv, 1.0).map(|dt| t0 + dt)
     }
 
-    /// Schedules disk `i`'s earliest event: a wall, a cell edge or a partner.
-    pub fn predict(&mut self, i: u32) {
-        let iu = i as usize;
+    /// Checks disk `i` against the disks of `cells`; updates `best`.
+    #[inline(always)]
+    fn scan(&self, i: u32, cells: &[Neighbour], best: &mut BestPair, horizon: &mut f64) {
         let now = self.now;
-        let g = self.field.g();
-        let mut best_t = f64::INFINITY;
-        let mut best_kind = Kind::Collision;
-        let mut best_partner = NO_PARTNER;
-
-        if let Some((dt, kind)) =
-            self.boundary
-                .wall_event(self.disks.r[iu].y, self.disks.v[iu].y, g)
-        {
-            best_t = (self.disks.t[iu] + dt).max(now);
-            best_kind = kind;
+        for n in cells {
+            let mut j = self.grid.head(n.cell);
+            while j != NONE {
+                if (j != i || n.shift != Vec2::zeros())
+                    && let Some(t) = self.pair_time(i, j, n.shift, *horizon)
+                {
+                    let t = t.max(now);
+                    if t < best.time {
+                        *best = BestPair {
+                            time: t,
+                            partner: j,
+                            stamp: 0,
+                        };
+                        *horizon = horizon.min(t);
+                    }
+                }
+                j = self.disks.d[j as usize].next;
+            }
         }
+    }
 
-        let cell = self.disks.cell[iu];
-        let (lo, hi) = self.grid.bounds(cell);
-        if let Some((t, kind)) = cell_exit(
-            self.disks.r[iu],
-            self.disks.v[iu],
-            self.disks.t[iu],
-            g,
-            lo,
-            hi,
-            now,
-        ) && t < best_t
-        {
-            best_t = t;
-            best_kind = kind;
-        }
-
+    /// Predicts disk `i` from scratch: wall, cell edge and every partner in
+    /// the 3 x 3 cells around it.
+    pub fn predict(&mut self, i: u32) {
         let mut nb = [Neighbour {
             cell: 0,
             shift: Vec2::zeros(),
         }; 9];
-        let count = self.grid.neighbours(cell, &mut nb);
-        for n in &nb[..count] {
-            let mut j = self.grid.first(n.cell);
-            while j != NONE {
-                if j != i || n.shift != Vec2::zeros() {
-                    if let Some(t) = self.pair_time(i, j, n.shift) {
-                        let t = t.max(now);
-                        if t < best_t {
-                            best_t = t;
-                            best_kind = Kind::Collision;
-                            best_partner = j;
-                        }
-                    }
-                }
-                j = self.grid.next_of(j);
-            }
-        }
+        let count = self.grid.neighbours(self.disks.d[i as usize].cell, &mut nb);
+        let (wall, horizon) = self.wall_and_exit(i);
+        let mut best = BestPair::NONE;
+        let mut h = horizon;
+        self.scan(i, &nb[..count], &mut best, &mut h);
+        self.commit(i, best, wall);
+    }
 
-        if best_t.is_finite() {
-            let partner = if best_kind == Kind::Collision {
-                best_partner
-            } else {
-                NO_PARTNER
-            };
-            self.sched.schedule(best_t, i, partner, best_kind);
+    /// After a crossing into a new cell in direction (dx, dy): only the newly
+    /// adjacent cells need looking at, if the partner found before is still
+    /// valid (its trajectory unchanged).
+    fn predict_after_crossing(&mut self, i: u32, dx: i64, dy: i64) {
+        let iu = i as usize;
+        let old = self.disks.best[iu];
+        if old.partner != NONE && self.sched.counter(old.partner) != old.stamp {
+            return self.predict(i);
+        }
+        let mut nb = [Neighbour {
+            cell: 0,
+            shift: Vec2::zeros(),
+        }; 9];
+        let count = self
+            .grid
+            .leading_edge(self.disks.d[iu].cell, dx, dy, &mut nb);
+        let (wall, horizon) = self.wall_and_exit(i);
+        let mut best = old;
+        let mut h = horizon.min(old.time);
+        self.scan(i, &nb[..count], &mut best, &mut h);
+        self.commit(i, best, wall);
+    }
+
+    /// The earliest wall contact or cell exit of disk `i`, and the time of
+    /// the wall contact alone: pairs later than a wall contact can be pruned
+    /// (the contact changes the disk and forces a full prediction), pairs
+    /// later than a cell exit cannot (the kept best pair must be exact).
+    #[inline(always)]
+    fn wall_and_exit(&self, i: u32) -> (Option<(f64, Kind)>, f64) {
+        let d = &self.disks.d[i as usize];
+        let now = self.now;
+        let g = self.field.g();
+        let mut best: Option<(f64, Kind)> = None;
+        if let Some((dt, kind)) = self.boundary.wall_event(d.r.y, d.v.y, g) {
+            best = Some(((d.t + dt).max(now), kind));
+        }
+        let wall_time = best.map_or(f64::INFINITY, |b| b.0);
+        let (lo, hi) = self.grid.bounds(d.cell);
+        if let Some((t, kind)) = cell_exit(d.r, d.v, d.t, g, lo, hi, now)
+            && best.is_none_or(|b| t < b.0)
+        {
+            best = Some((t, kind));
+        }
+        (best, wall_time)
+    }
+
+    /// Stores the best pair and schedules the earliest event.
+    #[inline(always)]
+    fn commit(&mut self, i: u32, mut best: BestPair, other: Option<(f64, Kind)>) {
+        if best.partner != NONE {
+            best.stamp = self.sched.counter(best.partner);
+        }
+        self.disks.best[i as usize] = best;
+        match other {
+            Some((t, kind)) if t <= best.time => self.sched.schedule(t, i, NO_PARTNER, kind),
+            _ if best.partner != NONE => {
+                self.sched
+                    .schedule(best.time, i, best.partner, Kind::Collision)
+            }
+            _ => {}
         }
     }
 
@@ -357,8 +408,8 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                 0.0
             };
             self.ledger.virial -= dr.dot(&dv);
-            self.disks.v[au] = va2;
-            self.disks.v[bu] = vb2;
+            self.disks.d[au].v = va2;
+            self.disks.d[bu].v = vb2;
             self.counters.collisions += 1;
             if tc_elastic {
                 self.counters.tc_activations += 1;
@@ -398,7 +449,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         }
         self.ledger.wall_impulse[0] += dp.x;
         self.ledger.wall_impulse[1] += dp.y;
-        self.disks.v[iu] = v_out;
+        self.disks.d[iu].v = v_out;
         self.sched.invalidate(i);
         if O::WANTS_EVENTS && self.sampling.is_some() {
             self.observer.wall(&WallRecord {
@@ -415,73 +466,66 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
 
     fn cross(&mut self, i: u32, kind: Kind) {
         let iu = i as usize;
-        let old = self.disks.cell[iu];
+        let old = self.disks.d[iu].cell;
         let (nx, ny) = (self.grid.nx, self.grid.ny);
         let (mut cx, mut cy) = (old % nx, old / nx);
-        let mut wrap_x = 0.0;
-        let mut wrap_y = 0.0;
+        let mut wrap = Vec2::zeros();
+        let (dx, dy) = match kind {
+            Kind::CrossLeft => (-1, 0),
+            Kind::CrossRight => (1, 0),
+            Kind::CrossDown => (0, -1),
+            _ => (0, 1),
+        };
         match kind {
-            Kind::CrossLeft => {
-                if cx == 0 {
-                    cx = nx - 1;
-                    wrap_x = self.info.width;
-                } else {
-                    cx -= 1;
-                }
+            Kind::CrossLeft if cx == 0 => {
+                cx = nx - 1;
+                wrap.x = self.info.width;
             }
-            Kind::CrossRight => {
-                if cx + 1 == nx {
-                    cx = 0;
-                    wrap_x = -self.info.width;
-                } else {
-                    cx += 1;
-                }
+            Kind::CrossLeft => cx -= 1,
+            Kind::CrossRight if cx + 1 == nx => {
+                cx = 0;
+                wrap.x = -self.info.width;
             }
-            Kind::CrossDown => {
-                if cy == 0 {
-                    cy = ny - 1;
-                    wrap_y = self.info.height;
-                } else {
-                    cy -= 1;
-                }
+            Kind::CrossRight => cx += 1,
+            Kind::CrossDown if cy == 0 => {
+                cy = ny - 1;
+                wrap.y = self.info.height;
             }
-            _ => {
-                if cy + 1 == ny {
-                    cy = 0;
-                    wrap_y = -self.info.height;
-                } else {
-                    cy += 1;
-                }
+            Kind::CrossDown => cy -= 1,
+            _ if cy + 1 == ny => {
+                cy = 0;
+                wrap.y = -self.info.height;
             }
+            _ => cy += 1,
         }
-        if wrap_x != 0.0 || wrap_y != 0.0 {
+        let new = self.grid.index(cx, cy);
+        self.disks.unlink(self.grid.head_mut(old), i);
+        self.disks.link(self.grid.head_mut(new), i, new);
+        self.counters.cell_crossings += 1;
+        if wrap != Vec2::zeros() {
             // Moving the stored position changes the disk's state bits, so its
             // partners' predictions must be redone from the new state.
             let t = self.now;
             self.disks.advance(&self.field, iu, t);
-            self.disks.r[iu].x += wrap_x;
-            self.disks.r[iu].y += wrap_y;
-            if wrap_x < 0.0 {
+            self.disks.d[iu].r += wrap;
+            if wrap.x < 0.0 {
                 self.disks.image[iu] += 1;
-            } else if wrap_x > 0.0 {
+            } else if wrap.x > 0.0 {
                 self.disks.image[iu] -= 1;
             }
             self.sched.invalidate(i);
+            self.predict(i);
+        } else {
+            self.predict_after_crossing(i, dx, dy);
         }
-        let new = cy * nx + cx;
-        self.grid.remove(i, old);
-        self.grid.insert(i, new);
-        self.disks.cell[iu] = new;
-        self.counters.cell_crossings += 1;
-        self.predict(i);
     }
 
     /// Shifts the local time origin to now so that time differences keep
     /// their digits however long the run, then predicts everything anew.
     fn rebase(&mut self) {
         let shift = self.now;
-        for t in &mut self.disks.t {
-            *t -= shift;
+        for d in &mut self.disks.d {
+            d.t -= shift;
         }
         self.rule.rebase(shift);
         if let Some(c) = self.sampling.as_mut() {
