@@ -1,0 +1,476 @@
+//! Surface height `h(x_i, t)` of the condensed layer, its spatio-temporal
+//! pattern (paper Sec. III.G, Fig. 14) and, from the pattern, the dynamical
+//! structure factor (see [`crate::structure_factor`]).
+//!
+//! The paper does not define `h`. Our reading (DESIGN.md sec. 2): per
+//! column, the height where the column's area fraction first falls below
+//! half of the packing fraction of the bed. Per sample the box is cut into
+//! `N_gx` columns of width `L_x / N_gx` (centres `x_i = (L_x/N_gx)/2 +
+//! (i-1) L_x/N_gx` as in the paper) and layers of thickness `layer` from the
+//! floor; each cell gets the exact area of every disk inside it (circle-
+//! rectangle intersection, periodic in x), divided by the cell area. With a
+//! threshold `theta = ratio * A_ref`, a column's surface is found by
+//! scanning up from its first layer with `A >= theta` to the first layer
+//! with `A < theta`, and interpolating linearly between the two layer
+//! centres. Starting from the first dense layer (not from the floor) skips
+//! the dilute, bath-heated region under the bed (region (i) of the paper).
+//! A column with no layer reaching `theta` has no condensed layer: `h = 0`.
+//! A surface above the top of the grid reads as the top (`max_height`).
+//!
+//! The reference `A_ref` (option `reference`):
+//! - `profile_max` (default): the maximum over layers of the horizontally
+//!   averaged profile `A(y)`, accumulated over every sample so far
+//!   (including the current one): the running `A_max` of the paper. One
+//!   sample's profile, averaged over all columns, already estimates `A_max`
+//!   well, so early samples are only slightly off the final reference.
+//! - `column_max`: the column's own densest layer in that sample; needs no
+//!   history but is noisy, since a cell of `d x d` holds a disk or two.
+//! - `fixed`: `reference_fraction` (default 0.8, close to the `A_max` of the
+//!   condensed phase), for comparing runs with one threshold.
+
+use std::collections::BTreeMap;
+
+use edisks_engine::{Snapshot, SystemInfo};
+use serde::{Deserialize, Serialize};
+
+use crate::current::{SeriesMean, out_of_range};
+use crate::structure_factor::{StructureFactor, StructureFactorSpec};
+use crate::{Accumulator, Estimate, ObservablesError, Table};
+
+/// Which packing fraction the surface threshold is a fraction of.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceReference {
+    /// Running maximum of the horizontally averaged profile `A(y)`.
+    #[default]
+    ProfileMax,
+    /// The column's own maximum in the sample.
+    ColumnMax,
+    /// `reference_fraction`.
+    Fixed,
+}
+
+/// The `[observables.surface]` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SurfaceSpec {
+    /// Number of columns `N_gx`; default `round(L_x / d)` (width `d`).
+    pub columns: Option<usize>,
+    /// Layer thickness; default `d`.
+    pub layer: Option<f64>,
+    /// Top of the layer grid; default `max(3 N_h, 10) d`, `N_h = n d / L_x`.
+    pub max_height: Option<f64>,
+    /// Reference packing fraction of the threshold.
+    pub reference: SurfaceReference,
+    /// `A_ref` for `reference = "fixed"`.
+    pub reference_fraction: f64,
+    /// `theta = ratio * A_ref` (the paper's reading: one half).
+    pub ratio: f64,
+    /// Use every `stride`-th sample of the grid.
+    pub stride: u64,
+    /// At most this many samples are stored in the pattern (the first ones);
+    /// the mean and rms use every sample.
+    pub max_samples: usize,
+    /// The structure factor of the stored pattern.
+    pub structure_factor: StructureFactorSpec,
+}
+
+impl Default for SurfaceSpec {
+    fn default() -> Self {
+        SurfaceSpec {
+            columns: None,
+            layer: None,
+            max_height: None,
+            reference: SurfaceReference::ProfileMax,
+            reference_fraction: 0.8,
+            ratio: 0.5,
+            stride: 1,
+            max_samples: 4096,
+            structure_factor: StructureFactorSpec::default(),
+        }
+    }
+}
+
+impl SurfaceSpec {
+    /// Checks ranges; keys are named `observables.surface.<key>`.
+    pub fn validate(&self) -> Result<(), ObservablesError> {
+        let key = |k: &str| format!("observables.surface.{k}");
+        if self.columns == Some(0) {
+            return Err(out_of_range(key("columns"), 0, ">= 1"));
+        }
+        for (name, v) in [("layer", self.layer), ("max_height", self.max_height)] {
+            if let Some(v) = v
+                && (!v.is_finite() || v <= 0.0)
+            {
+                return Err(out_of_range(key(name), v, "finite and > 0"));
+            }
+        }
+        if !(self.reference_fraction > 0.0 && self.reference_fraction <= 1.0) {
+            return Err(out_of_range(
+                key("reference_fraction"),
+                self.reference_fraction,
+                "in (0, 1]",
+            ));
+        }
+        if !(self.ratio > 0.0 && self.ratio < 1.0) {
+            return Err(out_of_range(key("ratio"), self.ratio, "in (0, 1)"));
+        }
+        if self.stride == 0 {
+            return Err(out_of_range(key("stride"), 0, ">= 1"));
+        }
+        if self.max_samples == 0 {
+            return Err(out_of_range(key("max_samples"), 0, ">= 1"));
+        }
+        self.structure_factor.validate()
+    }
+}
+
+/// The surface height on `N_gx` columns, sample by sample.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Surface {
+    n_x: usize,
+    n_layers: usize,
+    width: f64,
+    layer: f64,
+    radius: f64,
+    reference: SurfaceReference,
+    reference_fraction: f64,
+    ratio: f64,
+    stride: u64,
+    max_samples: usize,
+    spectrum: StructureFactorSpec,
+    /// Samples offered so far (for the stride).
+    seen: u64,
+    /// Samples used.
+    used: u64,
+    /// Sum over used samples of each layer's area fraction `A(y_j)`.
+    profile_sum: Vec<f64>,
+    /// Threshold of the last sample (reported).
+    last_threshold: f64,
+    times: Vec<f64>,
+    /// `heights[n * n_x + i] = h(x_i, t_n)`.
+    heights: Vec<f64>,
+    mean: SeriesMean,
+    roughness2: SeriesMean,
+    /// Per-sample work space: area fraction of each cell, column-major.
+    #[serde(skip)]
+    cells: Vec<f64>,
+    /// Per-sample work space: the heights of one sample.
+    #[serde(skip)]
+    row: Vec<f64>,
+}
+
+impl Surface {
+    /// A surface accumulator for `spec` in the system `info`.
+    pub fn new(spec: &SurfaceSpec, info: &SystemInfo) -> Self {
+        let d = info.diameter;
+        let n_x = spec
+            .columns
+            .unwrap_or_else(|| ((info.width / d).round() as usize).max(1));
+        let layer = spec.layer.unwrap_or(d);
+        let n_h = info.n as f64 * d / info.width;
+        let max_height = spec.max_height.unwrap_or((3.0 * n_h).max(10.0) * d);
+        let n_layers = ((max_height / layer).ceil() as usize).max(1);
+        Surface {
+            n_x,
+            n_layers,
+            width: info.width,
+            layer,
+            radius: 0.5 * d,
+            reference: spec.reference,
+            reference_fraction: spec.reference_fraction,
+            ratio: spec.ratio,
+            stride: spec.stride.max(1),
+            max_samples: spec.max_samples,
+            spectrum: spec.structure_factor.clone(),
+            seen: 0,
+            used: 0,
+            profile_sum: vec![0.0; n_layers],
+            last_threshold: 0.0,
+            times: Vec::new(),
+            heights: Vec::new(),
+            mean: SeriesMean::new(),
+            roughness2: SeriesMean::new(),
+            cells: Vec::new(),
+            row: Vec::new(),
+        }
+    }
+
+    /// Number of columns `N_gx`.
+    pub fn columns(&self) -> usize {
+        self.n_x
+    }
+
+    /// Column centre `x_i` (0-based `i`).
+    pub fn x(&self, i: usize) -> f64 {
+        (i as f64 + 0.5) * self.width / self.n_x as f64
+    }
+
+    /// Times of the stored pattern.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The stored pattern, `heights()[n * columns() + i] = h(x_i, t_n)`.
+    pub fn heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    /// `S(k, omega)` of the stored pattern (`None` if disabled or fewer than
+    /// two samples are stored). The sample spacing is taken as uniform:
+    /// `(t_last - t_first) / (n_t - 1)`.
+    pub fn structure_factor(&self) -> Option<StructureFactor> {
+        let n_t = self.times.len();
+        if !self.spectrum.enabled || n_t < 2 {
+            return None;
+        }
+        let dt = (self.times[n_t - 1] - self.times[0]) / (n_t - 1) as f64;
+        StructureFactor::compute(&self.spectrum, &self.heights, self.n_x, self.width, dt)
+    }
+
+    /// Deposits the exact area of every disk into the cells.
+    fn fill_cells(&mut self, snapshot: &Snapshot<'_>) {
+        let (n_x, n_layers) = (self.n_x, self.n_layers);
+        self.cells.clear();
+        self.cells.resize(n_x * n_layers, 0.0);
+        let cw = self.width / n_x as f64;
+        let lh = self.layer;
+        let r = self.radius;
+        let top = n_layers as f64 * lh;
+        for p in snapshot.positions {
+            if p.y - r >= top || p.y + r <= 0.0 {
+                continue;
+            }
+            let i0 = ((p.x - r) / cw).floor() as i64;
+            let i1 = ((p.x + r) / cw).floor() as i64;
+            let j0 = ((p.y - r) / lh).floor().max(0.0) as usize;
+            let j1 = (((p.y + r) / lh).floor() as usize).min(n_layers - 1);
+            for i in i0..=i1 {
+                // Cell edges relative to the centre; the column index wraps.
+                let xa = i as f64 * cw - p.x;
+                let xb = xa + cw;
+                let col = i.rem_euclid(n_x as i64) as usize;
+                for j in j0..=j1 {
+                    let ya = j as f64 * lh - p.y;
+                    let yb = ya + lh;
+                    let a = quadrant_area(xb, yb, r)
+                        - quadrant_area(xa, yb, r)
+                        - quadrant_area(xb, ya, r)
+                        + quadrant_area(xa, ya, r);
+                    self.cells[col * n_layers + j] += a;
+                }
+            }
+        }
+        let inv = 1.0 / (cw * lh);
+        for c in &mut self.cells {
+            *c *= inv;
+        }
+    }
+}
+
+/// `int_0^x sqrt(r^2 - X^2) dX` for `|x| <= r`.
+fn chord_primitive(x: f64, r: f64) -> f64 {
+    let c = (r * r - x * x).max(0.0).sqrt();
+    0.5 * (x * c + r * r * (x / r).clamp(-1.0, 1.0).asin())
+}
+
+/// Area of the part of the disk of radius `r` centred at the origin with
+/// `X <= u` and `Y <= v`. A rectangle's area follows by inclusion-exclusion.
+fn quadrant_area(u: f64, v: f64, r: f64) -> f64 {
+    if u <= -r || v <= -r {
+        return 0.0;
+    }
+    let u = u.min(r);
+    let p = |x: f64| chord_primitive(x, r);
+    if v >= r {
+        // Every chord lies wholly below v.
+        return 2.0 * (p(u) - p(-r));
+    }
+    // For |X| > w the chord's half-length is below |v|: wholly below v if
+    // v >= 0, wholly above if v < 0. For |X| <= w it is cut at v.
+    let w = (r * r - v * v).max(0.0).sqrt();
+    let mut area = 0.0;
+    if v >= 0.0 {
+        area += 2.0 * (p(u.min(-w)) - p(-r));
+        if u > w {
+            area += 2.0 * (p(u) - p(w));
+        }
+    }
+    if u > -w {
+        let b = u.min(w);
+        area += v * (b + w) + p(b) - p(-w);
+    }
+    area
+}
+
+impl Accumulator for Surface {
+    fn sample(&mut self, snapshot: &Snapshot<'_>) {
+        let take = self.seen.is_multiple_of(self.stride);
+        self.seen += 1;
+        if !take {
+            return;
+        }
+        self.fill_cells(snapshot);
+        let (n_x, n_layers) = (self.n_x, self.n_layers);
+        self.used += 1;
+        for j in 0..n_layers {
+            let layer_sum: f64 = (0..n_x).map(|i| self.cells[i * n_layers + j]).sum();
+            self.profile_sum[j] += layer_sum / n_x as f64;
+        }
+        let profile_max =
+            self.profile_sum.iter().fold(0.0_f64, |a, &b| a.max(b)) / self.used as f64;
+        self.row.clear();
+        let mut theta = 0.0;
+        for i in 0..n_x {
+            let col = &self.cells[i * n_layers..(i + 1) * n_layers];
+            theta = self.ratio
+                * match self.reference {
+                    SurfaceReference::ProfileMax => profile_max,
+                    SurfaceReference::ColumnMax => col.iter().fold(0.0_f64, |a, &b| a.max(b)),
+                    SurfaceReference::Fixed => self.reference_fraction,
+                };
+            self.row.push(column_height(col, theta, self.layer));
+        }
+        self.last_threshold = theta;
+        let mean = self.row.iter().sum::<f64>() / n_x as f64;
+        let w2 = self
+            .row
+            .iter()
+            .map(|h| (h - mean) * (h - mean))
+            .sum::<f64>()
+            / n_x as f64;
+        self.mean.push(mean);
+        self.roughness2.push(w2);
+        if self.times.len() < self.max_samples {
+            self.times.push(snapshot.time);
+            self.heights.extend_from_slice(&self.row);
+        }
+    }
+
+    /// `surface_height_mean` (mean over columns and samples),
+    /// `surface_height_rms` (root mean square of `h - mean_x h` over columns,
+    /// averaged over samples: the roughness), `surface_threshold` (`theta`
+    /// of the last sample; with `column_max`, of its last column), and from
+    /// the stored pattern `sk_omega_peak_k`, `sk_omega_peak_omega`,
+    /// `sk_omega_peak_s` and `sk_omega_peak_direction` (+1 towards +x). Peak errors are NaN: their resolution is the grid
+    /// `2 pi / L_x`, `2 pi / T`.
+    fn estimates(&self, out: &mut BTreeMap<String, Estimate>) {
+        out.insert("surface_height_mean".into(), self.mean.estimate());
+        let w2 = self.roughness2.estimate();
+        let rms = w2.value.max(0.0).sqrt();
+        out.insert(
+            "surface_height_rms".into(),
+            Estimate {
+                value: rms,
+                error: if rms > 0.0 {
+                    w2.error / (2.0 * rms)
+                } else {
+                    f64::NAN
+                },
+            },
+        );
+        out.insert(
+            "surface_threshold".into(),
+            Estimate {
+                value: self.last_threshold,
+                error: f64::NAN,
+            },
+        );
+        if let Some(peak) = self.structure_factor().and_then(|s| s.peak()) {
+            for (name, value) in [
+                ("sk_omega_peak_k", peak.k),
+                ("sk_omega_peak_omega", peak.omega),
+                ("sk_omega_peak_s", peak.s),
+                ("sk_omega_peak_direction", peak.direction),
+            ] {
+                out.insert(
+                    name.into(),
+                    Estimate {
+                        value,
+                        error: f64::NAN,
+                    },
+                );
+            }
+        }
+    }
+
+    /// `surface_pattern.csv` (long format: `time, x, h`) and
+    /// `structure_factor.csv`.
+    fn tables(&self, out: &mut Vec<Table>) {
+        let mut rows = Vec::with_capacity(self.heights.len());
+        for (n, &t) in self.times.iter().enumerate() {
+            for i in 0..self.n_x {
+                rows.push(vec![t, self.x(i), self.heights[n * self.n_x + i]]);
+            }
+        }
+        out.push(Table {
+            name: "surface_pattern.csv".to_string(),
+            columns: ["time", "x", "h"].map(String::from).to_vec(),
+            rows,
+        });
+        if let Some(s) = self.structure_factor() {
+            out.push(s.table());
+        }
+    }
+}
+
+/// The surface of one column of area fractions `col` (layers of thickness
+/// `layer` from the floor) for threshold `theta`.
+fn column_height(col: &[f64], theta: f64, layer: f64) -> f64 {
+    let Some(start) = col.iter().position(|&a| a > 0.0 && a >= theta) else {
+        return 0.0;
+    };
+    match col[start..].iter().position(|&a| a < theta) {
+        Some(off) => {
+            let j = start + off; // first layer below theta; j - 1 is at or above
+            let (above, below) = (col[j - 1], col[j]);
+            (j as f64 - 0.5 + (above - theta) / (above - below)) * layer
+        }
+        None => col.len() as f64 * layer,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::PI;
+
+    use super::*;
+
+    fn rect_area(x0: f64, x1: f64, y0: f64, y1: f64, r: f64) -> f64 {
+        quadrant_area(x1, y1, r) - quadrant_area(x0, y1, r) - quadrant_area(x1, y0, r)
+            + quadrant_area(x0, y0, r)
+    }
+
+    #[test]
+    fn disk_area_sums_over_cells() {
+        let r = 0.5;
+        // A disk at an odd offset, cut by a fine grid: the pieces add up.
+        let (cx, cy) = (0.137, -0.291);
+        let mut total = 0.0;
+        let h = 0.23;
+        for i in -5..5 {
+            for j in -5..5 {
+                let (xa, ya) = (i as f64 * h - cx, j as f64 * h - cy);
+                total += rect_area(xa, xa + h, ya, ya + h, r);
+            }
+        }
+        assert!((total - PI * r * r).abs() < 1e-12, "{total}");
+        // Half and quarter disks.
+        assert!((rect_area(0.0, 1.0, -1.0, 1.0, r) - PI * r * r / 2.0).abs() < 1e-14);
+        assert!((rect_area(0.0, 1.0, 0.0, 1.0, r) - PI * r * r / 4.0).abs() < 1e-14);
+        assert!((rect_area(-1.0, 0.0, -1.0, 0.0, r) - PI * r * r / 4.0).abs() < 1e-14);
+        // A strip of half-width 0.25 through the centre: 2 (p(.25) - p(-.25)).
+        let strip = 2.0 * (chord_primitive(0.25, r) - chord_primitive(-0.25, r));
+        assert!((rect_area(-0.25, 0.25, -1.0, 1.0, r) - strip).abs() < 1e-14);
+        assert!((rect_area(-1.0, 1.0, -0.25, 0.25, r) - strip).abs() < 1e-14);
+    }
+
+    #[test]
+    fn column_height_interpolates() {
+        assert_eq!(column_height(&[0.1, 0.2, 0.1], 0.4, 1.0), 0.0);
+        // Dilute cushion, bed of three layers at 0.8, then empty.
+        let h = column_height(&[0.2, 0.8, 0.8, 0.8, 0.0, 0.0], 0.4, 1.0);
+        assert!((h - 4.0).abs() < 1e-12, "{h}");
+        assert_eq!(column_height(&[0.9, 0.9], 0.4, 2.0), 4.0);
+    }
+}
