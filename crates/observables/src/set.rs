@@ -1,55 +1,375 @@
 //! The set of observables a scene asks for, as one engine observer.
+//!
+//! Only requested measurements are built (each is an `Option`), so one not
+//! asked for costs nothing. Results that need two measurements (the PDF,
+//! fit and correlation at H_Amax, which the profiles find) are put together
+//! here at report time.
 
 use std::collections::BTreeMap;
 
-use edisks_engine::{Observer, Snapshot, SystemInfo};
+use edisks_engine::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
 use serde::{Deserialize, Serialize};
 
-use crate::{Estimate, Table};
-
-/// The `[observables]` section of a scene. Unknown keys are errors.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ObservablesSpec {}
-
-/// An invalid observables section.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ObservablesError {
-    /// A value outside its allowed range.
-    #[error("{key} = {value} is out of range: allowed is {allowed}")]
-    OutOfRange {
-        /// Dotted key, e.g. `observables.pdf_bins`.
-        key: String,
-        /// The value given.
-        value: String,
-        /// Allowed range in words.
-        allowed: String,
-    },
-}
+use crate::correlation::VelocityCorrelation;
+use crate::events::Events;
+use crate::fit::{FitResult, Held, fit};
+use crate::layers::{Layer, LayerGrid};
+use crate::profiles::{FlatnessSearch, Profiles};
+use crate::scalars::Scalars;
+use crate::spec::default_tracked_height;
+use crate::system::System;
+use crate::time_series::TimeSeries;
+use crate::two_component::TwoComponent;
+use crate::vx_pdf::VxPdf;
+use crate::{Accumulator, Estimate, ObservablesError, ObservablesSpec, Table};
 
 /// Every requested measurement, fed by the engine.
+///
+/// Its [`Observer::WANTS_EVENTS`] is true, and the event hooks return at
+/// once unless an event-level measurement was asked for; when
+/// [`Observables::wants_events`] is false, wrap it in [`SamplesOnly`] so
+/// that the engine does not even build the event records.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Observables {}
+pub struct Observables {
+    system: System,
+    spec: ObservablesSpec,
+    grid: LayerGrid,
+    scalars: Scalars,
+    profiles: Option<Profiles>,
+    vx_pdf: Option<VxPdf>,
+    correlation: Option<VelocityCorrelation>,
+    events: Option<Events>,
+    time_series: Option<TimeSeries>,
+    // ---- spatio-temporal observables (surface, structure_factor, holes,
+    // displacement, current): their Option<Accumulator> fields go here,
+    // and one line each in new, sample, estimates and tables. ----
+}
+
+/// The same observer with the event hooks compiled out
+/// (`WANTS_EVENTS = false`), for runs whose measurements need no events.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct SamplesOnly(pub Observables);
+
+/// The two fits of the PDF at one layer.
+struct Fits {
+    layer: usize,
+    free: Option<FitResult>,
+    fixed: Option<FitResult>,
+}
 
 impl Observables {
     /// The measurements `spec` asks for, for the system `info`.
     pub fn new(spec: &ObservablesSpec, info: &SystemInfo) -> Result<Self, ObservablesError> {
-        let _ = (spec, info);
-        Ok(Observables {})
+        spec.validate(info)?;
+        let system = System::from(info);
+        let t = spec.layer_thickness;
+        let grid = if info.periodic_y {
+            LayerGrid {
+                thickness: t,
+                cap: (info.height / t).round() as usize,
+                periodic: true,
+            }
+        } else {
+            LayerGrid {
+                thickness: t,
+                cap: (spec.max_height / t).ceil() as usize,
+                periodic: false,
+            }
+        };
+        let tracked = default_tracked_height(info);
+        let profiles = spec.profiles.enabled.then(|| {
+            Profiles::new(
+                grid,
+                info.width,
+                0.5 * info.diameter,
+                spec.block,
+                FlatnessSearch {
+                    min_fraction: spec.profiles.flatness_min_fraction,
+                    min_count: spec.profiles.flatness_min_count,
+                },
+            )
+        });
+        let v = &spec.vx_pdf;
+        let mut pdf_heights = v.heights.clone();
+        if let Some(h) = spec.fit.height.filter(|_| spec.fit.enabled)
+            && !pdf_heights.contains(&h)
+        {
+            pdf_heights.push(h);
+        }
+        let vx_pdf = v.enabled.then(|| {
+            VxPdf::new(
+                grid,
+                v.bins,
+                v.v_max,
+                v.max_height.unwrap_or(tracked),
+                &pdf_heights,
+            )
+        });
+        let c = &spec.velocity_correlation;
+        let correlation = c.enabled.then(|| {
+            VelocityCorrelation::new(
+                grid,
+                info.width,
+                c.bin_width,
+                c.max_height.unwrap_or(tracked),
+                &c.heights,
+                spec.block,
+            )
+        });
+        let events = spec.events.enabled.then(|| Events::new(system));
+        let ts = &spec.time_series;
+        let time_series = ts
+            .enabled
+            .then(|| TimeSeries::new(&system, ts.stride, ts.ledger));
+        Ok(Observables {
+            system,
+            spec: spec.clone(),
+            grid,
+            scalars: Scalars::new(info.mass, info.g),
+            profiles,
+            vx_pdf,
+            correlation,
+            events,
+            time_series,
+        })
+    }
+
+    /// True if some requested measurement uses the per-event hooks; if
+    /// false, hand the engine [`SamplesOnly`] instead.
+    pub fn wants_events(&self) -> bool {
+        self.events.is_some()
+            || self
+                .time_series
+                .as_ref()
+                .is_some_and(|_| self.spec.time_series.ledger)
+    }
+
+    /// The layer of H_Amax, once the profiles have a sample.
+    fn amax_layer(&self) -> Option<usize> {
+        self.profiles.as_ref()?.extremes().map(|x| x.amax_layer)
+    }
+
+    fn fits(&self) -> Option<Fits> {
+        if !self.spec.fit.enabled {
+            return None;
+        }
+        let pdf = self.vx_pdf.as_ref()?;
+        let layer = match self.spec.fit.height {
+            Some(h) => match self.grid.of(h) {
+                Layer::In(j) => j,
+                Layer::Above => return None,
+            },
+            None => self.amax_layer()?,
+        };
+        let hist = pdf.layer(layer)?;
+        let held = Held::Shape {
+            x0_over_sigma_g: self.spec.fit.fixed_x0_over_sigma_g,
+            beta: self.spec.fit.fixed_beta,
+        };
+        Some(Fits {
+            layer,
+            free: fit(hist, pdf.bins(), Held::None),
+            fixed: fit(hist, pdf.bins(), held),
+        })
     }
 
     /// Time-averaged scalars with errors, by name (e.g. `kinetic_energy_per_disk`).
     pub fn estimates(&self) -> BTreeMap<String, Estimate> {
-        BTreeMap::new()
+        let mut out = BTreeMap::new();
+        self.scalars.estimates(&mut out);
+        if let Some(p) = &self.profiles {
+            p.estimates(&mut out);
+        }
+        if let Some(e) = &self.events {
+            e.estimates(&mut out);
+        }
+        if let Some(f) = self.fits() {
+            self.fit_estimates(&f, &mut out);
+        }
+        // ---- spatio-temporal observables' estimates go here. ----
+        out
+    }
+
+    fn fit_estimates(&self, f: &Fits, out: &mut BTreeMap<String, Estimate>) {
+        let exact = |v: f64| Estimate {
+            value: v,
+            error: 0.0,
+        };
+        out.insert("fit_height".into(), exact(self.grid.mid(f.layer)));
+        if let Some(p) = &self.profiles
+            && f.layer < p.layers()
+        {
+            out.insert("fit_measured_flatness".into(), p.layer(f.layer).flatness);
+        }
+        if let Some(r) = &f.free {
+            let a = r.law.to_array();
+            for (i, name) in ["fit_sigma_g", "fit_x0_over_sigma_g", "fit_beta", "fit_p"]
+                .iter()
+                .enumerate()
+            {
+                out.insert(
+                    name.to_string(),
+                    Estimate {
+                        value: a[i],
+                        error: r.errors[i],
+                    },
+                );
+            }
+            out.insert("fit_flatness".into(), r.flatness);
+        }
+        if let Some(r) = &f.fixed {
+            out.insert(
+                "fit_fixed_sigma_g".into(),
+                Estimate {
+                    value: r.law.sigma_g,
+                    error: r.errors[0],
+                },
+            );
+            out.insert(
+                "fit_fixed_p".into(),
+                Estimate {
+                    value: r.law.p,
+                    error: r.errors[3],
+                },
+            );
+            out.insert("fit_fixed_flatness".into(), r.flatness);
+        }
     }
 
     /// Every table of results (profiles, PDFs, correlations, patterns, spectra).
     pub fn tables(&self) -> Vec<Table> {
-        Vec::new()
+        let mut out = Vec::new();
+        if let Some(p) = &self.profiles {
+            p.tables(&mut out);
+        }
+        let amax = self.amax_layer();
+        if let Some(pdf) = &self.vx_pdf {
+            pdf.tables(&mut out);
+            if let Some(t) = amax.and_then(|j| pdf.table_of(j, "vx_pdf_hamax.csv")) {
+                out.push(t);
+            }
+        }
+        if let Some(f) = self.fits()
+            && let Some(t) = self.fit_table(&f)
+        {
+            out.push(t);
+        }
+        if let Some(c) = &self.correlation {
+            c.tables(&mut out);
+            if let Some(t) = amax.and_then(|j| c.table_of(j, "vx_correlation.csv")) {
+                out.push(t);
+            }
+        }
+        if let Some(ts) = &self.time_series {
+            ts.tables(&mut out);
+        }
+        // ---- spatio-temporal observables' tables go here. ----
+        out
+    }
+
+    /// vx_pdf_fit.csv: measured and fitted bin averages of the PDF.
+    fn fit_table(&self, f: &Fits) -> Option<Table> {
+        let pdf = self.vx_pdf.as_ref()?;
+        let hist = pdf.layer(f.layer)?;
+        let b = pdf.bins();
+        let total = hist.total() as f64;
+        let per_bin = |law: Option<TwoComponent>| -> Vec<f64> {
+            let mut pr = Vec::new();
+            match law {
+                Some(l) => l.bin_probabilities(b.lo, b.width, b.bins, &mut pr),
+                None => pr = vec![f64::NAN; b.bins + 2],
+            }
+            pr.iter().map(|q| q / b.width).collect()
+        };
+        let free = f.free.as_ref().map(|r| r.law);
+        let fit_pdf = per_bin(free);
+        let fixed_pdf = per_bin(f.fixed.as_ref().map(|r| r.law));
+        // The two parts of the free fit, each with its weight.
+        let gauss = per_bin(free.map(|l| TwoComponent { p: 0.0, ..l }));
+        let stretched = per_bin(free.map(|l| TwoComponent { p: 1.0, ..l }));
+        let p = free.map_or(f64::NAN, |l| l.p);
+        let rows = (0..b.bins)
+            .map(|i| {
+                vec![
+                    b.centre(i),
+                    hist.counts[i] as f64 / (total * b.width),
+                    fit_pdf[i],
+                    fixed_pdf[i],
+                    (1.0 - p) * gauss[i],
+                    p * stretched[i],
+                ]
+            })
+            .collect();
+        Some(Table {
+            name: "vx_pdf_fit.csv".into(),
+            columns: [
+                "v",
+                "pdf",
+                "fit",
+                "fixed_fit",
+                "gaussian_part",
+                "stretched_part",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+            rows,
+        })
+    }
+
+    /// The system these observables were built for.
+    pub fn system(&self) -> &System {
+        &self.system
     }
 }
 
 impl Observer for Observables {
+    const WANTS_EVENTS: bool = true;
+
+    fn sample(&mut self, s: &Snapshot<'_>) {
+        self.scalars.sample(s);
+        if let Some(p) = &mut self.profiles {
+            p.sample(s);
+        }
+        if let Some(p) = &mut self.vx_pdf {
+            p.sample(s);
+        }
+        if let Some(c) = &mut self.correlation {
+            c.sample(s);
+        }
+        if let Some(e) = &mut self.events {
+            e.sample(s);
+        }
+        if let Some(t) = &mut self.time_series {
+            t.sample(s);
+        }
+        // ---- spatio-temporal observables' samples go here. ----
+    }
+
+    fn collision(&mut self, c: &CollisionRecord) {
+        if let Some(e) = &mut self.events {
+            e.collision(c);
+        }
+        if let Some(t) = &mut self.time_series {
+            t.collision(c);
+        }
+    }
+
+    fn wall(&mut self, w: &WallRecord) {
+        if let Some(e) = &mut self.events {
+            e.wall(w);
+        }
+        if let Some(t) = &mut self.time_series {
+            t.wall(w);
+        }
+    }
+}
+
+impl Observer for SamplesOnly {
     const WANTS_EVENTS: bool = false;
-    fn sample(&mut self, _snapshot: &Snapshot<'_>) {}
+
+    fn sample(&mut self, s: &Snapshot<'_>) {
+        self.0.sample(s);
+    }
 }

@@ -1,0 +1,265 @@
+//! Histograms of v_x (in sqrt(kT_w/m)) per layer, for the PDF at H_Amax
+//! (chosen at the end, so every layer below a tracking height is kept), at
+//! requested heights, and over all disks.
+
+use std::collections::BTreeMap;
+
+use edisks_engine::Snapshot;
+use serde::{Deserialize, Serialize};
+
+use crate::layers::{Layer, LayerGrid};
+use crate::{Accumulator, Estimate, Table};
+
+/// Equal bins over `[lo, lo + bins * width)`, with under- and overflow.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Bins {
+    /// Lower edge.
+    pub lo: f64,
+    /// Bin width.
+    pub width: f64,
+    /// Number of bins.
+    pub bins: usize,
+}
+
+impl Bins {
+    /// Edge `i` (0 ..= bins).
+    pub fn edge(&self, i: usize) -> f64 {
+        self.lo + i as f64 * self.width
+    }
+
+    /// Centre of bin `i`.
+    pub fn centre(&self, i: usize) -> f64 {
+        self.lo + (i as f64 + 0.5) * self.width
+    }
+}
+
+/// Counts of one histogram.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Histogram {
+    /// Per bin.
+    pub counts: Vec<u64>,
+    /// Below the range.
+    pub under: u64,
+    /// At or above the top edge.
+    pub over: u64,
+}
+
+impl Histogram {
+    /// Empty, with `bins` bins.
+    pub fn new(bins: usize) -> Self {
+        Histogram {
+            counts: vec![0; bins],
+            under: 0,
+            over: 0,
+        }
+    }
+
+    /// Adds `v`.
+    pub fn add(&mut self, b: &Bins, v: f64) {
+        let x = (v - b.lo) / b.width;
+        if x < 0.0 {
+            self.under += 1;
+        } else if x >= b.bins as f64 {
+            self.over += 1;
+        } else {
+            self.counts[x as usize] += 1;
+        }
+    }
+
+    /// All counts, the out-of-range ones included.
+    pub fn total(&self) -> u64 {
+        self.counts.iter().sum::<u64>() + self.under + self.over
+    }
+
+    /// The table v, pdf, pdf_err, count: pdf = count / (total width), its
+    /// error the Poisson sqrt(count) / (total width). Poisson errors treat
+    /// the counts as independent: samples close in time see the same disks,
+    /// so they are lower bounds.
+    pub fn table(&self, b: &Bins, name: String) -> Table {
+        let total = self.total().max(1) as f64;
+        let norm = 1.0 / (total * b.width);
+        let rows = self
+            .counts
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let c = c as f64;
+                vec![b.centre(i), c * norm, c.sqrt() * norm, c]
+            })
+            .collect();
+        Table {
+            name,
+            columns: ["v", "pdf", "pdf_err", "count"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            rows,
+        }
+    }
+}
+
+/// The v_x histograms.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VxPdf {
+    grid: LayerGrid,
+    bins: Bins,
+    /// Every layer below this index is kept.
+    tracked: usize,
+    /// Histograms by layer (the tracked ones, created on first reach, and
+    /// those of the requested heights).
+    layers: BTreeMap<usize, Histogram>,
+    /// Requested heights.
+    heights: Vec<f64>,
+    /// All disks.
+    all: Histogram,
+}
+
+/// The name a height takes in a file name: `12` for 12.0, `12.5` for 12.5.
+pub fn height_label(h: f64) -> String {
+    format!("y{h}")
+}
+
+impl VxPdf {
+    /// Histograms with `bins` bins over `[-v_max, v_max)`, of every layer
+    /// below `tracked_height` and of the layers of `heights`.
+    pub fn new(
+        grid: LayerGrid,
+        bins: usize,
+        v_max: f64,
+        tracked_height: f64,
+        heights: &[f64],
+    ) -> Self {
+        let b = Bins {
+            lo: -v_max,
+            width: 2.0 * v_max / bins as f64,
+            bins,
+        };
+        let tracked = ((tracked_height / grid.thickness).ceil() as usize).min(grid.cap);
+        let mut layers = BTreeMap::new();
+        for &h in heights {
+            if let Layer::In(j) = grid.of(h) {
+                layers.entry(j).or_insert_with(|| Histogram::new(bins));
+            }
+        }
+        VxPdf {
+            grid,
+            bins: b,
+            tracked,
+            layers,
+            heights: heights.to_vec(),
+            all: Histogram::new(bins),
+        }
+    }
+
+    /// The bins.
+    pub fn bins(&self) -> &Bins {
+        &self.bins
+    }
+
+    /// The histogram of layer `j`, if it is kept.
+    pub fn layer(&self, j: usize) -> Option<&Histogram> {
+        self.layers.get(&j)
+    }
+
+    /// The histogram of the layer containing height `y`, if kept.
+    pub fn at_height(&self, y: f64) -> Option<&Histogram> {
+        match self.grid.of(y) {
+            Layer::In(j) => self.layer(j),
+            Layer::Above => None,
+        }
+    }
+
+    /// The PDF table of layer `j` under the file name `name`, if kept.
+    pub fn table_of(&self, j: usize, name: &str) -> Option<Table> {
+        self.layer(j).map(|h| h.table(&self.bins, name.to_string()))
+    }
+}
+
+impl Accumulator for VxPdf {
+    fn sample(&mut self, s: &Snapshot<'_>) {
+        let nbins = self.bins.bins;
+        for (p, v) in s.positions.iter().zip(s.velocities) {
+            self.all.add(&self.bins, v.x);
+            if let Layer::In(j) = self.grid.of(p.y) {
+                let h = if j < self.tracked {
+                    Some(
+                        self.layers
+                            .entry(j)
+                            .or_insert_with(|| Histogram::new(nbins)),
+                    )
+                } else {
+                    self.layers.get_mut(&j)
+                };
+                if let Some(h) = h {
+                    h.add(&self.bins, v.x);
+                }
+            }
+        }
+    }
+
+    fn estimates(&self, _out: &mut BTreeMap<String, Estimate>) {}
+
+    /// vx_pdf_all.csv and one vx_pdf_y<h>.csv per requested height.
+    fn tables(&self, out: &mut Vec<Table>) {
+        if self.all.total() == 0 {
+            return;
+        }
+        out.push(self.all.table(&self.bins, "vx_pdf_all.csv".into()));
+        for &h in &self.heights {
+            if let Some(hist) = self.at_height(h) {
+                out.push(hist.table(&self.bins, format!("vx_pdf_{}.csv", height_label(h))));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binning_and_normalisation() {
+        let g = LayerGrid {
+            thickness: 1.0,
+            cap: 100,
+            periodic: false,
+        };
+        let mut p = VxPdf::new(g, 4, 2.0, 3.0, &[50.2]);
+        assert_eq!(p.bins().width, 1.0);
+        let mut h = Histogram::new(4);
+        for v in [-2.5, -2.0, -0.5, 0.0, 0.999, 1.0, 2.0, 3.0] {
+            h.add(p.bins(), v);
+        }
+        assert_eq!(h.counts, vec![1, 1, 2, 1]);
+        assert_eq!((h.under, h.over), (1, 2));
+        let t = h.table(p.bins(), "x.csv".into());
+        let integral: f64 = t.rows.iter().map(|r| r[1] * 1.0).sum();
+        assert!((integral - 5.0 / 8.0).abs() < 1e-15);
+        assert_eq!(t.rows[2][0], 0.5);
+        assert!(p.layer(50).is_some() && p.layer(2).is_none());
+        let info = edisks_engine::SystemInfo {
+            n: 2,
+            width: 10.0,
+            height: f64::INFINITY,
+            g: 1.0,
+            diameter: 1.0,
+            mass: 1.0,
+            periodic_y: false,
+        };
+        use edisks_geometry::Vec2;
+        let pos = [Vec2::new(0.0, 2.5), Vec2::new(1.0, 7.5)];
+        let vel = [Vec2::new(0.3, 0.0), Vec2::new(-0.3, 0.0)];
+        p.sample(&Snapshot {
+            time: 0.0,
+            index: 0,
+            positions: &pos,
+            velocities: &vel,
+            images: &[0, 0],
+            info: &info,
+        });
+        assert_eq!(p.layer(2).unwrap().counts, vec![0, 0, 1, 0]);
+        assert!(p.layer(7).is_none(), "layer 7 is above the tracked height");
+        assert_eq!(height_label(12.0), "y12");
+        assert_eq!(height_label(12.5), "y12.5");
+    }
+}
