@@ -17,6 +17,11 @@
 //! the CLI writes as JSON and CSV.
 
 mod accumulator;
+pub mod current;
+pub mod displacement;
+pub mod holes;
+pub mod structure_factor;
+pub mod surface;
 mod blocking;
 mod correlation;
 mod events;
