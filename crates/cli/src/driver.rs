@@ -173,13 +173,11 @@ fn check_interval(s: Option<f64>) -> Result<()> {
 fn engine_error(e: EngineError, loaded: &LoadedScene, state_at: Option<&str>) -> anyhow::Error {
     match e {
         EngineError::Scene(se) => input(format!("{}: {se}", loaded.at(se.key()))),
-        EngineError::State(m) => {
-            let at = state_at
-                .map(str::to_string)
-                .unwrap_or_else(|| loaded.at("start"));
-            input(format!("{at}: state: {m}"))
+        EngineError::State(m) if state_at.is_some() => {
+            input(format!("{}: state: {m}", state_at.unwrap_or_default()))
         }
-        EngineError::Placement(m) => {
+        // Without a state file, a bad state is the placement's doing.
+        EngineError::State(m) | EngineError::Placement(m) => {
             let key = ["box.n", "box.layers", "box.packing_fraction", "start.kind"]
                 .into_iter()
                 .find(|k| loaded.source.line_of(k).is_some())

@@ -38,6 +38,28 @@ impl Source {
         found.map(|offset| self.line_at(offset))
     }
 
+    /// True if the file itself sets `key` (the exact dotted path).
+    pub fn defines(&self, key: &str) -> bool {
+        let Ok(doc) = DeTable::parse(&self.text) else {
+            return false;
+        };
+        let mut table: &DeTable<'_> = doc.get_ref();
+        let mut parts = key.split('.').peekable();
+        while let Some(part) = parts.next() {
+            let Some((_, v)) = table.iter().find(|(k, _)| k.get_ref() == part) else {
+                return false;
+            };
+            if parts.peek().is_none() {
+                return true;
+            }
+            match v.get_ref() {
+                DeValue::Table(t) => table = t,
+                _ => return false,
+            }
+        }
+        false
+    }
+
     /// 1-based line containing byte `offset`.
     pub fn line_at(&self, offset: usize) -> usize {
         let end = offset.min(self.text.len());
@@ -85,5 +107,7 @@ mod tests {
         assert_eq!(s.line_of("collisions.tc"), Some(6));
         assert_eq!(s.line_of("gravity.lambda"), None);
         assert_eq!(s.at("box.n"), "x.toml:2");
+        assert!(s.defines("box.floor.rule") && s.defines("box.floor"));
+        assert!(!s.defines("box.floor.temperature") && !s.defines("run.x.z"));
     }
 }

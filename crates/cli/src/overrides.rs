@@ -54,6 +54,13 @@ impl Override {
                 .is_some_and(|rest| rest.starts_with('.'))
     }
 
+    /// True if this override sets something inside the table `table`.
+    pub fn covers_inside(&self, table: &str) -> bool {
+        self.key
+            .strip_prefix(table)
+            .is_some_and(|rest| rest.starts_with('.'))
+    }
+
     /// Sets the value in `table`, creating intermediate tables.
     pub fn apply(&self, table: &mut Table) -> Result<()> {
         let parts: Vec<&str> = self.key.split('.').collect();

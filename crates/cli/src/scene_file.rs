@@ -107,10 +107,17 @@ pub fn system_info(scene: &Scene, r: &Resolved) -> SystemInfo {
 
 fn locate(source: &Source, overrides: &[Override], key: &str) -> String {
     // The last override wins, as in apply order.
-    match overrides.iter().rev().find(|o| o.covers(key)) {
-        Some(o) => format!("{} (--set {})", source.label, o.display()),
-        None => source.at(key),
+    if let Some(o) = overrides.iter().rev().find(|o| o.covers(key)) {
+        return format!("{} (--set {})", source.label, o.display());
     }
+    // A key missing from a table that only an override made.
+    if let Some((table, _)) = key.rsplit_once('.')
+        && !source.defines(table)
+        && let Some(o) = overrides.iter().rev().find(|o| o.covers_inside(table))
+    {
+        return format!("{} (--set {})", source.label, o.display());
+    }
+    source.at(key)
 }
 
 /// Reads `path`, applies `sets` and validates everything.
@@ -179,7 +186,12 @@ pub fn validate(
 
 fn deserialize(table: &Table, source: &Source, overrides: &[Override]) -> Result<SceneFile> {
     let file: SceneFile = Value::Table(table.clone()).try_into().map_err(|e| {
-        let (key, message) = describe_de_error(&e);
+        let (key, mut message) = describe_de_error(&e);
+        if message == "missing field `rule`" {
+            message.push_str(
+                " (a [box.floor] or [box.top] table names its rule first, e.g. rule = \"thermal\")",
+            );
+        }
         let at = locate(source, overrides, &key);
         if key.is_empty() {
             input(format!("{at}: {message}"))
@@ -313,7 +325,7 @@ mod tests {
             &[],
         ));
         assert!(
-            m.contains(".toml:16: box.floor.temperature: unknown key"),
+            m.contains(".toml:15: box.floor.temperature: unknown key"),
             "{m}"
         );
         let m = msg(load_text(GOOD, &["run.sed=3"]));

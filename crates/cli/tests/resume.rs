@@ -1,0 +1,134 @@
+//! Interrupted runs continue bit for bit: after SIGINT (clean stop) and
+//! after SIGKILL (from the last periodic checkpoint).
+
+mod common;
+
+use std::os::unix::process::ExitStatusExt;
+use std::path::Path;
+
+use common::*;
+
+/// Long enough to be interrupted in either phase: a relaxation over several
+/// chunks of events, then a production over many more.
+fn long_scene() -> String {
+    SMALL
+        .replace(
+            "relax_collisions_per_particle = 20",
+            "relax_collisions_per_particle = 1000",
+        )
+        .replace(
+            "production_collisions_per_particle = 200",
+            "production_collisions_per_particle = 2000",
+        )
+        .replace("sample_interval = 2.0", "sample_interval = 5.0")
+}
+
+fn reference(dir: &Path, scene: &Path) {
+    ok(&run(
+        dir,
+        &[scene.to_str().unwrap(), "--out", "reference", "-q"],
+    ));
+}
+
+#[test]
+fn resume_after_sigint_in_relaxation_is_bit_identical() {
+    let dir = scratch("sigint");
+    let scene = write_scene(&dir, "long.toml", &long_scene());
+    reference(&dir, &scene);
+    let out = dir.join("interrupted");
+    let child = spawn(
+        &dir,
+        &[
+            scene.to_str().unwrap(),
+            "--out",
+            "interrupted",
+            "--checkpoint-seconds",
+            "0",
+        ],
+    );
+    // The first checkpoint proves the run is under way (in relaxation).
+    wait_for("the first checkpoint", || checkpoint_phase(&out).is_some());
+    send_signal(&child, "INT");
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(
+        result.status.code(),
+        Some(130),
+        "stderr: {}",
+        stderr(&result)
+    );
+    assert!(result.stdout.is_empty());
+    assert!(stderr(&result).contains("--resume"), "{}", stderr(&result));
+    let s = summary(&out);
+    assert_eq!(s["complete"], false);
+    // Only the checkpoint and the marked summary: nothing that looks done.
+    assert!(!out.join("state.json").exists() && !out.join("final.xyz").exists());
+    let phase = checkpoint_phase(&out).unwrap();
+    assert_eq!(
+        phase, "relax",
+        "interrupted too late to test a relaxation restart"
+    );
+    // A fresh run into the folder would destroy the unfinished one.
+    let again = run(
+        &dir,
+        &[scene.to_str().unwrap(), "--out", "interrupted", "-q"],
+    );
+    assert_eq!(again.status.code(), Some(2), "{}", stderr(&again));
+    assert!(stderr(&again).contains("unfinished run"));
+    ok(&run(&dir, &["--resume", "interrupted", "-q"]));
+    assert_same_results(&dir.join("reference"), &out);
+}
+
+#[test]
+fn resume_after_sigkill_in_production_is_bit_identical() {
+    let dir = scratch("sigkill");
+    let scene = write_scene(&dir, "long.toml", &long_scene());
+    reference(&dir, &scene);
+    let out = dir.join("killed");
+    let mut child = spawn(
+        &dir,
+        &[
+            scene.to_str().unwrap(),
+            "--out",
+            "killed",
+            "--checkpoint-seconds",
+            "0",
+            "-q",
+        ],
+    );
+    wait_for("a production checkpoint", || {
+        checkpoint_phase(&out).as_deref() == Some("production")
+    });
+    send_signal(&child, "KILL");
+    let status = child.wait().unwrap();
+    assert_eq!(
+        status.signal(),
+        Some(9),
+        "the run ended before the kill: {status:?}"
+    );
+    assert!(!out.join("summary.json").exists());
+    // Resume twice over (interrupting the continuation too).
+    let before = std::fs::read(out.join("checkpoint.json")).unwrap();
+    let child = spawn(
+        &dir,
+        &["--resume", "killed", "--checkpoint-seconds", "0", "-q"],
+    );
+    // A new checkpoint shows the continuation is running (and handling signals).
+    wait_for("a checkpoint of the continuation", || {
+        std::fs::read(out.join("checkpoint.json")).is_ok_and(|b| b != before)
+    });
+    send_signal(&child, "INT");
+    let r = child.wait_with_output().unwrap();
+    assert!(
+        matches!(r.status.code(), Some(130) | Some(0)),
+        "{:?} {}",
+        r.status,
+        stderr(&r)
+    );
+    if r.status.code() == Some(130) {
+        ok(&run(&dir, &["--resume", "killed", "-q"]));
+    }
+    assert_same_results(&dir.join("reference"), &out);
+    // Resuming a finished run rewrites the same results.
+    ok(&run(&dir, &["--resume", "killed", "-q"]));
+    assert_same_results(&dir.join("reference"), &out);
+}
