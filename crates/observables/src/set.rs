@@ -11,12 +11,16 @@ use edisks_engine::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord}
 use serde::{Deserialize, Serialize};
 
 use crate::correlation::VelocityCorrelation;
+use crate::current::Current;
+use crate::displacement::Displacement;
 use crate::events::Events;
 use crate::fit::{FitResult, Held, fit};
+use crate::holes::Holes;
 use crate::layers::{Layer, LayerGrid};
 use crate::profiles::{FlatnessSearch, Profiles};
 use crate::scalars::Scalars;
 use crate::spec::default_tracked_height;
+use crate::surface::Surface;
 use crate::system::System;
 use crate::time_series::TimeSeries;
 use crate::two_component::TwoComponent;
@@ -40,9 +44,12 @@ pub struct Observables {
     correlation: Option<VelocityCorrelation>,
     events: Option<Events>,
     time_series: Option<TimeSeries>,
-    // ---- spatio-temporal observables (surface, structure_factor, holes,
-    // displacement, current): their Option<Accumulator> fields go here,
-    // and one line each in new, sample, estimates and tables. ----
+    // ---- spatio-temporal observables (own files; on when their section
+    // is present). ----
+    surface: Option<Surface>,
+    holes: Option<Holes>,
+    displacement: Option<Displacement>,
+    current: Option<Current>,
 }
 
 /// The same observer with the event hooks compiled out
@@ -132,6 +139,13 @@ impl Observables {
             correlation,
             events,
             time_series,
+            surface: spec.surface.as_ref().map(|s| Surface::new(s, info)),
+            holes: spec.holes.as_ref().map(|s| Holes::new(s, info)),
+            displacement: spec
+                .displacement
+                .as_ref()
+                .map(|s| Displacement::new(s, info)),
+            current: spec.current.as_ref().map(|s| Current::new(s, info)),
         })
     }
 
@@ -187,7 +201,7 @@ impl Observables {
         if let Some(f) = self.fits() {
             self.fit_estimates(&f, &mut out);
         }
-        // ---- spatio-temporal observables' estimates go here. ----
+        self.spatio_temporal(|a| a.estimates(&mut out));
         out
     }
 
@@ -264,7 +278,7 @@ impl Observables {
         if let Some(ts) = &self.time_series {
             ts.tables(&mut out);
         }
-        // ---- spatio-temporal observables' tables go here. ----
+        self.spatio_temporal(|a| a.tables(&mut out));
         out
     }
 
@@ -318,6 +332,22 @@ impl Observables {
         })
     }
 
+    /// Calls `f` on each spatio-temporal accumulator that was built.
+    fn spatio_temporal(&self, mut f: impl FnMut(&dyn Accumulator)) {
+        if let Some(a) = &self.surface {
+            f(a);
+        }
+        if let Some(a) = &self.holes {
+            f(a);
+        }
+        if let Some(a) = &self.displacement {
+            f(a);
+        }
+        if let Some(a) = &self.current {
+            f(a);
+        }
+    }
+
     /// The system these observables were built for.
     pub fn system(&self) -> &System {
         &self.system
@@ -344,7 +374,18 @@ impl Observer for Observables {
         if let Some(t) = &mut self.time_series {
             t.sample(s);
         }
-        // ---- spatio-temporal observables' samples go here. ----
+        if let Some(a) = &mut self.surface {
+            a.sample(s);
+        }
+        if let Some(a) = &mut self.holes {
+            a.sample(s);
+        }
+        if let Some(a) = &mut self.displacement {
+            a.sample(s);
+        }
+        if let Some(a) = &mut self.current {
+            a.sample(s);
+        }
     }
 
     fn collision(&mut self, c: &CollisionRecord) {

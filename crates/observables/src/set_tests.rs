@@ -98,6 +98,10 @@ fn all_on() -> ObservablesSpec {
         [time_series]
         enabled = true
         stride = 3
+        [surface]
+        [holes]
+        [displacement]
+        [current]
         "#,
     )
 }
@@ -168,7 +172,17 @@ fn unrequested_measurements_are_not_built() {
     assert!(!o.wants_events());
     run(&mut o, &info, 1, 0, 20);
     let json = serde_json::to_value(&o).unwrap();
-    for k in ["profiles", "vx_pdf", "correlation", "events", "time_series"] {
+    for k in [
+        "profiles",
+        "vx_pdf",
+        "correlation",
+        "events",
+        "time_series",
+        "surface",
+        "holes",
+        "displacement",
+        "current",
+    ] {
         assert!(json[k].is_null(), "{k} was built");
     }
     let est = o.estimates();
@@ -239,6 +253,12 @@ fn every_table_and_key_is_reported() {
             t.name
         );
     }
+    // The spatio-temporal sections, present, are built and report.
+    let json = serde_json::to_value(&o).unwrap();
+    for k in ["surface", "holes", "displacement", "current"] {
+        assert!(!json[k].is_null(), "{k} not built");
+    }
+    eprintln!("tables: {names:?}");
     let est = o.estimates();
     for k in [
         "kinetic_energy_per_disk",

@@ -7,6 +7,11 @@
 use edisks_engine::SystemInfo;
 use serde::{Deserialize, Serialize};
 
+use crate::current::CurrentSpec;
+use crate::displacement::DisplacementSpec;
+use crate::holes::HolesSpec;
+use crate::surface::SurfaceSpec;
+
 /// The `[observables]` section of a scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -32,8 +37,20 @@ pub struct ObservablesSpec {
     pub events: EventsSpec,
     /// Per-sample time series of the energies.
     pub time_series: TimeSeriesSpec,
-    // ---- spatio-temporal observables (surface, structure_factor, holes,
-    // displacement, current): their Spec fields go here. ----
+    // ---- spatio-temporal observables: each is on when its section is
+    // present (`[observables.surface]`, even empty, turns it on). ----
+    /// Surface height h(x, t) and S(k, omega) (`surface.rs`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface: Option<SurfaceSpec>,
+    /// Fluidized holes (`holes.rs`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub holes: Option<HolesSpec>,
+    /// Displacement fields (`displacement.rs`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub displacement: Option<DisplacementSpec>,
+    /// Horizontally averaged current in a band (`current.rs`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub current: Option<CurrentSpec>,
 }
 
 impl Default for ObservablesSpec {
@@ -48,6 +65,10 @@ impl Default for ObservablesSpec {
             velocity_correlation: CorrelationSpec::default(),
             events: EventsSpec::default(),
             time_series: TimeSeriesSpec::default(),
+            surface: None,
+            holes: None,
+            displacement: None,
+            current: None,
         }
     }
 }
@@ -301,6 +322,18 @@ impl ObservablesSpec {
         heights("velocity_correlation.heights", &c.heights)?;
         if self.time_series.stride == 0 {
             return Err(out_of_range("time_series.stride", 0, "an integer >= 1"));
+        }
+        if let Some(s) = &self.surface {
+            s.validate()?;
+        }
+        if let Some(s) = &self.holes {
+            s.validate()?;
+        }
+        if let Some(s) = &self.displacement {
+            s.validate()?;
+        }
+        if let Some(s) = &self.current {
+            s.validate()?;
         }
         Ok(())
     }
