@@ -387,7 +387,9 @@ mod tests {
     #[test]
     fn recovers_the_paper_parameters() {
         let (h, b) = histogram(2024, 1_000_000);
+        let start = std::time::Instant::now();
         let f = fit(&h, &b, Held::None).unwrap();
+        eprintln!("free fit of 801 bins: {:?}", start.elapsed());
         let got = f.law.to_array();
         for i in 0..4 {
             let z = (got[i] - TRUE[i]) / f.errors[i];

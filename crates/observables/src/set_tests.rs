@@ -309,3 +309,12 @@ fn no_mu_without_gravity() {
     assert!(est.contains_key("pressure_z"));
     assert!(!est.contains_key("profile_overflow_fraction"));
 }
+
+#[test]
+fn observers_are_send_and_static() {
+    fn check<T: Observer + Send + 'static>() {}
+    check::<Observables>();
+    check::<SamplesOnly>();
+    const { assert!(<Observables as Observer>::WANTS_EVENTS) };
+    const { assert!(!<SamplesOnly as Observer>::WANTS_EVENTS) };
+}
