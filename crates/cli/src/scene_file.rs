@@ -202,8 +202,10 @@ fn deserialize(table: &Table, source: &Source, overrides: &[Override]) -> Result
     // serde ignores extra keys in some places despite deny_unknown_fields
     // (e.g. the unit variant `box.floor.rule = "specular"`): every key of the
     // input must survive a round trip, or it was not understood.
-    let echo = Table::try_from(&file).map_err(|e| anyhow::anyhow!("scene echo: {e}"))?;
-    if let Some(key) = first_ignored_key(table, &echo, "") {
+    // (Best effort: a scene that does not serialise back is not checked.)
+    if let Ok(echo) = Table::try_from(&file)
+        && let Some(key) = first_ignored_key(table, &echo, "")
+    {
         let at = locate(source, overrides, &key);
         return Err(input(format!(
             "{at}: {key}: unknown key (not used by this scene)"
