@@ -19,6 +19,10 @@ use crate::{
 /// cells extend to infinity, so this bounds memory without losing contacts.
 const COLUMN_CELLS_PER_DISK: f64 = 16.0;
 
+/// Last-collision time of a disk that never collided: finite, so that
+/// checkpoints stay valid JSON, and far enough in the past for any t_c.
+const NEVER_COLLIDED: f64 = -1e300;
+
 struct Parts<O> {
     res: Resolved,
     disks: Disks,
@@ -198,7 +202,7 @@ fn with_boundary<F: Field, B: Boundary, O: Observer + Send + 'static>(
         Some(tc) => {
             let last = match &p.resume {
                 Some(ck) => ck.last_collision.clone().unwrap_or_default(),
-                None => vec![f64::NEG_INFINITY; p.res.n],
+                None => vec![NEVER_COLLIDED; p.res.n],
             };
             finish(field, boundary, Tc { r, tc, last }, p)
         }

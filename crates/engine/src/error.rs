@@ -54,8 +54,9 @@ pub enum EngineError {
     Placement(String),
     /// Inelastic collapse: events pile up while time stands still.
     #[error(
-        "inelastic collapse detected at t = {time}: {events} events advanced time by only {advance:e} tau \
-         (disks {a} and {b} were colliding); set collisions.tc (the TC model) to run this scene"
+        "inelastic collapse (or a jammed configuration) detected at t = {time}: {events} events advanced time \
+         by only {advance:e} tau (disks {a} and {b} were colliding); set collisions.tc (the TC model) to run \
+         an inelastic scene like this"
     )]
     Collapse {
         /// Simulated time.

@@ -86,12 +86,12 @@ fn periodic_lattice(res: &Resolved) -> Result<Vec<Vec2>, EngineError> {
             if tri && ny % 2 == 1 {
                 continue; // a triangular lattice needs an even number of rows to be periodic
             }
+            // Triangular: same row, adjacent (shifted) row, next same-shift row.
             let dmin = if tri {
-                sx.min((0.25 * sx * sx + sy * sy).sqrt())
+                sx.min((0.25 * sx * sx + sy * sy).sqrt()).min(2.0 * sy)
             } else {
                 sx.min(sy)
             };
-            let dmin = if nx == 1 { dmin.min(w).min(sy) } else { dmin };
             if best.is_none_or(|b| dmin > b.0) {
                 best = Some((dmin, nx, ny, tri));
             }
@@ -207,7 +207,10 @@ fn from_state(ck: &Checkpoint, res: &Resolved) -> Result<Placement, EngineError>
         let dt = ck.local_time - d.t;
         let mut p = Vec2::new(d.r[0] + d.v[0] * dt, d.r[1] + (d.v[1] - 0.5 * g * dt) * dt);
         p.x = p.x.rem_euclid(res.width);
-        if ck.height.is_some() && res.height.is_finite() && ck.disks.len() > 0 && periodic_state(ck)
+        if ck.height.is_some()
+            && res.height.is_finite()
+            && !ck.disks.is_empty()
+            && periodic_state(ck)
         {
             p.y = p.y.rem_euclid(res.height);
         }

@@ -307,8 +307,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
     /// and the limits, never on where earlier calls stopped.
     pub fn run(&mut self, limits: crate::Limits) -> Result<crate::Stop, EngineError> {
         let start_events = self.counters.events;
-        let until_local = limits.until_time - self.origin;
         loop {
+            // Recomputed each time: a re-basing moves the origin.
+            let until_local = limits.until_time - self.origin;
             if self.counters.collisions >= limits.until_collisions {
                 return Ok(crate::Stop::Collisions);
             }
@@ -338,7 +339,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                     self.now = self.now.max(ev.time);
                     self.process(ev);
                     self.counters.events += 1;
-                    if self.counters.events % COLLAPSE_WINDOW == 0 {
+                    if self.counters.events.is_multiple_of(COLLAPSE_WINDOW) {
                         self.check_collapse()?;
                     }
                     if self.now >= self.next_rebase {
