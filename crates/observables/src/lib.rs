@@ -17,15 +17,13 @@
 //! the CLI writes as JSON and CSV.
 
 mod accumulator;
-pub mod current;
-pub mod displacement;
-pub mod holes;
-pub mod structure_factor;
-pub mod surface;
 mod blocking;
 mod correlation;
+pub mod current;
+pub mod displacement;
 mod events;
 mod fit;
+pub mod holes;
 mod layers;
 mod linalg;
 mod profiles;
@@ -36,6 +34,8 @@ mod set_tests;
 mod spec;
 mod special;
 mod strip;
+pub mod structure_factor;
+pub mod surface;
 mod system;
 mod table;
 #[cfg(test)]

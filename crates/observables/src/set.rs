@@ -72,9 +72,13 @@ impl Observables {
         let system = System::from(info);
         let t = spec.layer_thickness;
         let grid = if info.periodic_y {
+            // Layers must tile the periodic height: use the nearest thickness
+            // that divides it (a box made from a packing fraction has an
+            // irrational height).
+            let layers = (info.height / t).round().max(1.0);
             LayerGrid {
-                thickness: t,
-                cap: (info.height / t).round() as usize,
+                thickness: info.height / layers,
+                cap: layers as usize,
                 periodic: true,
             }
         } else {

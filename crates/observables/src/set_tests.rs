@@ -160,8 +160,10 @@ fn out_of_range_values_name_their_dotted_key() {
         g: 0.0,
         ..bed()
     };
-    let e = Observables::new(&spec("layer_thickness = 3.0"), &periodic).unwrap_err();
+    let e = Observables::new(&spec("layer_thickness = 11.0"), &periodic).unwrap_err();
     assert!(e.to_string().contains("observables.layer_thickness"));
+    // A thickness that does not divide the height is rounded to one that does.
+    assert!(Observables::new(&spec("layer_thickness = 3.0"), &periodic).is_ok());
 }
 
 #[test]

@@ -262,15 +262,12 @@ impl ObservablesSpec {
                 "at most 10^6 layers (max_height / layer_thickness)",
             ));
         }
-        if info.periodic_y {
-            let n = info.height / self.layer_thickness;
-            if !(n.is_finite() && n >= 1.0 && (n - n.round()).abs() < 1e-9 * n.max(1.0)) {
-                return Err(out_of_range(
-                    "layer_thickness",
-                    self.layer_thickness,
-                    "a divisor of the periodic box height",
-                ));
-            }
+        if info.periodic_y && !(self.layer_thickness <= info.height) {
+            return Err(out_of_range(
+                "layer_thickness",
+                self.layer_thickness,
+                "at most the periodic box height",
+            ));
         }
         if self.block == 0 {
             return Err(out_of_range("block", self.block, "an integer >= 1"));
