@@ -329,11 +329,19 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                 return Ok(crate::Stop::Time);
             }
             self.samples_until(t_next);
+            // The scheduler drops stale entries inside pop, so the entry it
+            // returns may lie beyond the time limit: then it is put back
+            // (or, if orphaned, re-predicted) without advancing time.
             match self.sched.pop() {
                 None => unreachable!("peeked entry vanished"),
                 Some(Popped::Orphaned { time, owner }) => {
-                    self.now = self.now.max(time);
+                    if time <= until_local {
+                        self.now = self.now.max(time);
+                    }
                     self.predict(owner);
+                }
+                Some(Popped::Valid(ev)) if ev.time > until_local => {
+                    self.sched.schedule(ev.time, ev.owner, ev.partner, ev.kind);
                 }
                 Some(Popped::Valid(ev)) => {
                     self.now = self.now.max(ev.time);

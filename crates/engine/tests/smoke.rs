@@ -118,3 +118,20 @@ fn ihshg_column_ledgers_close() {
     println!("{c:?} t = {}", sim.time());
     assert!(c.floor_hits > 0 && c.collisions > 0);
 }
+
+#[test]
+fn time_limit_is_met_exactly_even_when_stale_entries_precede_it() {
+    let scene = elastic_box(100, 0.4);
+    let mut sim = build(&scene, None, ()).unwrap();
+    for k in 1..=200 {
+        let t = k as f64 * 0.05;
+        let stop = sim
+            .advance(Limits {
+                until_time: t,
+                ..Limits::default()
+            })
+            .unwrap();
+        assert_eq!(stop, edisks_engine::Stop::Time);
+        assert_eq!(sim.time(), t, "overshot the limit at step {k}");
+    }
+}
