@@ -13,6 +13,10 @@ pub(crate) trait Boundary: Send + 'static {
     /// Earliest wall contact of a disk whose delayed state is `(y, vy)`,
     /// as (time from its state time, kind).
     fn wall_event(&self, y: f64, vy: f64, g: f64) -> Option<(f64, Kind)>;
+    /// False if a disk in a cell spanning `[lo_y, hi_y)` must leave the cell
+    /// before it can touch a wall: then [`Self::wall_event`] (a square root)
+    /// need not be computed. Only the bottom row reaches the floor.
+    fn wall_reachable(&self, lo_y: f64, hi_y: f64) -> bool;
     /// Outgoing velocity of a disk touching the wall `kind`.
     fn bounce(&self, kind: Kind, v: Vec2, rng: &mut Rng) -> Vec2;
 }
@@ -48,6 +52,10 @@ impl Boundary for PeriodicBox {
         None
     }
     #[inline(always)]
+    fn wall_reachable(&self, _lo_y: f64, _hi_y: f64) -> bool {
+        false
+    }
+    #[inline(always)]
     fn bounce(&self, _kind: Kind, v: Vec2, _rng: &mut Rng) -> Vec2 {
         v
     }
@@ -68,6 +76,14 @@ impl Boundary for Column {
                 }
             }
         }
+    }
+
+    #[inline(always)]
+    fn wall_reachable(&self, lo_y: f64, hi_y: f64) -> bool {
+        // The floor contact (centre at 1/2) lies in the bottom row, whose
+        // lower edge is -infinity; a lid at centre height h can only be
+        // touched from the row holding h (or one ending exactly at it).
+        lo_y < FLOOR_Y || self.lid.is_some_and(|h| hi_y >= h)
     }
 
     fn bounce(&self, kind: Kind, v: Vec2, rng: &mut Rng) -> Vec2 {

@@ -65,11 +65,25 @@ impl Grid {
         cy * self.nx + cx
     }
 
-    /// Lower-left and upper-right corners of a cell; a column's bottom and
-    /// top rows are unbounded below and above.
-    pub fn bounds(&self, cell: u32) -> (Vec2, Vec2) {
-        let cx = cell % self.nx;
+    /// Column and row of a cell (one division, done once per prediction).
+    #[inline(always)]
+    pub fn coords(&self, cell: u32) -> (u32, u32) {
         let cy = cell / self.nx;
+        (cell - cy * self.nx, cy)
+    }
+
+    /// True if the 3 x 3 stencil of (cx, cy) needs no image shift and no
+    /// clipping: its cells are the runs `cell - nx - 1 ..= cell - nx + 1`,
+    /// `cell - 1 ..= cell + 1` and `cell + nx - 1 ..= cell + nx + 1`.
+    #[inline(always)]
+    pub fn interior(&self, cx: u32, cy: u32) -> bool {
+        cx >= 1 && cx + 1 < self.nx && cy >= 1 && cy + 1 < self.ny
+    }
+
+    /// Lower-left and upper-right corners of cell (cx, cy); a column's
+    /// bottom and top rows are unbounded below and above.
+    #[inline(always)]
+    pub fn bounds_xy(&self, cx: u32, cy: u32) -> (Vec2, Vec2) {
         let lo_x = cx as f64 * self.wx;
         let hi_x = if cx + 1 == self.nx {
             self.width
@@ -113,10 +127,9 @@ impl Grid {
     /// Fewer at a column's bottom and top rows.
     #[inline]
     pub fn neighbours(&self, cell: u32, out: &mut [Neighbour; 9]) -> usize {
-        let (nx, ny) = (self.nx, self.ny);
-        let cx = cell % nx;
-        let cy = cell / nx;
-        if cx >= 1 && cx + 1 < nx && cy >= 1 && cy + 1 < ny {
+        let nx = self.nx;
+        let (cx, cy) = self.coords(cell);
+        if self.interior(cx, cy) {
             // Interior: no images, no clipping.
             let mut k = 0;
             for base in [cell - nx, cell, cell + nx] {
@@ -130,7 +143,13 @@ impl Grid {
             }
             return 9;
         }
-        self.stencil(cell, -1, 1, -1, 1, out)
+        self.stencil_xy(cx, cy, -1, 1, -1, 1, out)
+    }
+
+    /// The full 3 x 3 stencil of (cx, cy) with image shifts (the general path).
+    #[inline]
+    pub fn full_stencil(&self, cx: u32, cy: u32, out: &mut [Neighbour; 9]) -> usize {
+        self.stencil_xy(cx, cy, -1, 1, -1, 1, out)
     }
 
     /// The three cells that become adjacent when a disk enters `cell`
@@ -138,28 +157,36 @@ impl Grid {
     /// of the new 3 x 3 stencil. Their (cell, image) pairs are never in the
     /// old stencil, whatever the grid size.
     #[inline]
-    pub fn leading_edge(&self, cell: u32, dx: i64, dy: i64, out: &mut [Neighbour; 9]) -> usize {
+    pub fn leading_edge(
+        &self,
+        cx: u32,
+        cy: u32,
+        dx: i64,
+        dy: i64,
+        out: &mut [Neighbour; 9],
+    ) -> usize {
         if dx != 0 {
-            self.stencil(cell, dx, dx, -1, 1, out)
+            self.stencil_xy(cx, cy, dx, dx, -1, 1, out)
         } else {
-            self.stencil(cell, -1, 1, dy, dy, out)
+            self.stencil_xy(cx, cy, -1, 1, dy, dy, out)
         }
     }
 
     /// Cells at column offsets `x0..=x1` and row offsets `y0..=y1` of
-    /// `cell`, with image shifts, in a fixed order.
+    /// (cx, cy), with image shifts, in a fixed order.
     #[inline]
-    fn stencil(
+    #[allow(clippy::too_many_arguments)]
+    fn stencil_xy(
         &self,
-        cell: u32,
+        cx: u32,
+        cy: u32,
         x0: i64,
         x1: i64,
         y0: i64,
         y1: i64,
         out: &mut [Neighbour; 9],
     ) -> usize {
-        let cx = (cell % self.nx) as i64;
-        let cy = (cell / self.nx) as i64;
+        let (cx, cy) = (cx as i64, cy as i64);
         let (nx, ny) = (self.nx as i64, self.ny as i64);
         let mut k = 0;
         for dy in y0..=y1 {

@@ -5,13 +5,20 @@
 //! entry: then the predicted time is the same bits whenever it is computed,
 //! which keeps restarts bit-identical.
 
-use edisks_geometry::{Vec2, quadratic_roots};
+use edisks_geometry::{Vec2, time_to_ceiling, time_to_floor};
 
 use crate::kind::Kind;
 
 /// Exit of a disk whose delayed state is `(r0, v0)` at time `t0` from the cell
 /// `[lo, hi)` (edges may be infinite), given that it is inside at `now`.
 /// Returns the absolute time (>= now) and the edge, or None if it never leaves.
+///
+/// Under gravity the upper edge is left at the ascending root of the parabola
+/// if that lies after `now` (a disk that rose through `hi.y` since `t0` and
+/// came back down entered from above: it leaves through `lo.y`), otherwise the
+/// lower edge at the descending root. Both roots come from the
+/// cancellation-free kernels of geometry. A state already on or past an edge
+/// and moving out of it at `now` (round-off right after a crossing) exits now.
 #[inline]
 pub(crate) fn cell_exit(
     r0: Vec2,
@@ -37,21 +44,15 @@ pub(crate) fn cell_exit(
             None
         }
     } else {
-        // y(s) = y0 + vy s - g s^2 / 2: rising through hi.y at the smaller root,
-        // falling through lo.y at the larger one.
-        let up = if hi.y.is_finite() {
-            quadratic_roots(-0.5 * g, v0.y, r0.y - hi.y)
-                .map(|(s, _)| t0 + s)
-                .filter(|&t| t > now)
-        } else {
-            None
-        };
+        // y(s) = y0 + vy s - g s^2 / 2. `time_to_ceiling` is None for an apex
+        // below hi.y (and for infinite hi.y); 0 for a state past hi.y.
+        let up = time_to_ceiling(r0.y, v0.y, g, hi.y)
+            .map(|s| t0 + s)
+            .filter(|&t| t > now || (t == now && t0 == now));
         match up {
             Some(t) => Some((t, Kind::CrossUp)),
-            None if lo.y.is_finite() => {
-                quadratic_roots(-0.5 * g, v0.y, r0.y - lo.y).map(|(_, s)| (t0 + s, Kind::CrossDown))
-            }
-            None => None,
+            // `time_to_floor` is None for an infinite lower edge.
+            None => time_to_floor(r0.y, v0.y, g, lo.y).map(|s| (t0 + s, Kind::CrossDown)),
         }
     };
     if let Some(y) = y_exit

@@ -7,7 +7,7 @@ use edisks_geometry::{Field, Vec2, time_to_contact_disk_disk};
 
 use crate::boundary::Boundary;
 use crate::cells::{Grid, Neighbour};
-use crate::disks::{BestPair, Disks, NONE};
+use crate::disks::{BestPair, Disk, Disks, NONE};
 use crate::exit::cell_exit;
 use crate::kind::Kind;
 use crate::rules::CollisionRule;
@@ -100,61 +100,49 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         }
     }
 
-    /// Contact time (local) of the pair, or None if none before `horizon`;
-    /// a pure function of the two delayed states, computed with the lower
-    /// index first so that both disks predict the very same bits (which makes
-    /// restarts bit-identical).
+    /// Checks disk `di` (index `i`) against the disks of `cell`, whose
+    /// images sit at their positions plus `shift` (only read if `SHIFTED`);
+    /// updates `best` and the pruning `horizon`.
     #[inline(always)]
-    fn pair_time(&self, i: u32, j: u32, shift_j: Vec2, horizon: f64) -> Option<f64> {
-        let (a, b, s) = if i < j {
-            (i as usize, j as usize, shift_j)
-        } else {
-            (j as usize, i as usize, -shift_j)
-        };
-        let (da, db) = (&self.disks.d[a], &self.disks.d[b]);
-        // At the later of the two state times only the earlier disk moves.
-        let (t0, dr, dv) = if da.t >= db.t {
-            let (rb, vb) = db.at(&self.field, da.t);
-            (da.t, da.r - (rb + s), da.v - vb)
-        } else {
-            let (ra, va) = da.at(&self.field, db.t);
-            (db.t, ra - (db.r + s), va - db.v)
-        };
-        // Cheap rejections before the square root: receding pairs, and pairs
-        // that cannot touch before the best event found so far (the smaller
-        // root is at least c / (2 |b|)).
-        let bq = dr.dot(&dv);
-        if bq >= 0.0 {
-            return None;
+    fn scan_cell<const SHIFTED: bool>(
+        &self,
+        di: &Disk,
+        cell: u32,
+        shift: Vec2,
+        best: &mut BestPair,
+        horizon: &mut f64,
+    ) {
+        let disks = &self.disks.d[..];
+        let mut j = self.grid.head(cell);
+        while j != NONE {
+            let dj = &disks[j as usize];
+            // The disk itself (same image) is rejected inside as receding.
+            if let Some(t) = pair_time::<F, SHIFTED>(&self.field, di, dj, shift, *horizon) {
+                let t = t.max(self.now);
+                // Equal times go to the lower partner index, so the choice
+                // does not depend on the order of the cell lists (which a
+                // restored run rebuilds differently).
+                if t < best.time || (t == best.time && j < best.partner) {
+                    *best = BestPair {
+                        time: t,
+                        partner: j,
+                        stamp: 0,
+                    };
+                    *horizon = horizon.min(t);
+                }
+            }
+            j = dj.next;
         }
-        let c = dr.norm_squared() - 1.0;
-        if c > -2.0 * bq * (horizon - t0) {
-            return None;
-        }
-        time_to_contact_disk_disk(dr, dv, 1.0).map(|dt| t0 + dt)
     }
 
-    /// Checks disk `i` against the disks of `cells`; updates `best`.
+    /// Checks disk `di` against a list of cells with image shifts.
     #[inline(always)]
-    fn scan(&self, i: u32, cells: &[Neighbour], best: &mut BestPair, horizon: &mut f64) {
-        let now = self.now;
+    fn scan_shifted(&self, di: &Disk, cells: &[Neighbour], best: &mut BestPair, h: &mut f64) {
         for n in cells {
-            let mut j = self.grid.head(n.cell);
-            while j != NONE {
-                if (j != i || n.shift != Vec2::zeros())
-                    && let Some(t) = self.pair_time(i, j, n.shift, *horizon)
-                {
-                    let t = t.max(now);
-                    if t < best.time {
-                        *best = BestPair {
-                            time: t,
-                            partner: j,
-                            stamp: 0,
-                        };
-                        *horizon = horizon.min(t);
-                    }
-                }
-                j = self.disks.d[j as usize].next;
+            if n.shift == Vec2::zeros() {
+                self.scan_cell::<false>(di, n.cell, n.shift, best, h);
+            } else {
+                self.scan_cell::<true>(di, n.cell, n.shift, best, h);
             }
         }
     }
@@ -162,15 +150,28 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
     /// Predicts disk `i` from scratch: wall, cell edge and every partner in
     /// the 3 x 3 cells around it.
     pub fn predict(&mut self, i: u32) {
-        let mut nb = [Neighbour {
-            cell: 0,
-            shift: Vec2::zeros(),
-        }; 9];
-        let count = self.grid.neighbours(self.disks.d[i as usize].cell, &mut nb);
-        let (wall, horizon) = self.wall_and_exit(i);
+        let di = self.disks.d[i as usize];
+        let (cx, cy) = self.grid.coords(di.cell);
+        let (wall, horizon) = self.wall_and_exit(&di, cx, cy);
         let mut best = BestPair::NONE;
         let mut h = horizon;
-        self.scan(i, &nb[..count], &mut best, &mut h);
+        if self.grid.interior(cx, cy) {
+            // Three runs of three cells, no images: the common case.
+            let nx = self.grid.nx;
+            let c = di.cell;
+            for row in [c - nx, c, c + nx] {
+                for cell in row - 1..=row + 1 {
+                    self.scan_cell::<false>(&di, cell, Vec2::zeros(), &mut best, &mut h);
+                }
+            }
+        } else {
+            let mut nb = [Neighbour {
+                cell: 0,
+                shift: Vec2::zeros(),
+            }; 9];
+            let count = self.grid.full_stencil(cx, cy, &mut nb);
+            self.scan_shifted(&di, &nb[..count], &mut best, &mut h);
+        }
         self.commit(i, best, wall);
     }
 
@@ -183,35 +184,37 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         if old.partner != NONE && self.sched.counter(old.partner) != old.stamp {
             return self.predict(i);
         }
+        let di = self.disks.d[iu];
+        let (cx, cy) = self.grid.coords(di.cell);
         let mut nb = [Neighbour {
             cell: 0,
             shift: Vec2::zeros(),
         }; 9];
-        let count = self
-            .grid
-            .leading_edge(self.disks.d[iu].cell, dx, dy, &mut nb);
-        let (wall, horizon) = self.wall_and_exit(i);
+        let count = self.grid.leading_edge(cx, cy, dx, dy, &mut nb);
+        let (wall, horizon) = self.wall_and_exit(&di, cx, cy);
         let mut best = old;
         let mut h = horizon.min(old.time);
-        self.scan(i, &nb[..count], &mut best, &mut h);
+        self.scan_shifted(&di, &nb[..count], &mut best, &mut h);
         self.commit(i, best, wall);
     }
 
-    /// The earliest wall contact or cell exit of disk `i`, and the time of
-    /// the wall contact alone: pairs later than a wall contact can be pruned
-    /// (the contact changes the disk and forces a full prediction), pairs
-    /// later than a cell exit cannot (the kept best pair must be exact).
+    /// The earliest wall contact or cell exit of disk `d` in cell (cx, cy),
+    /// and the time of the wall contact alone: pairs later than a wall
+    /// contact can be pruned (the contact changes the disk and forces a full
+    /// prediction), pairs later than a cell exit cannot (the kept best pair
+    /// must be exact).
     #[inline(always)]
-    fn wall_and_exit(&self, i: u32) -> (Option<(f64, Kind)>, f64) {
-        let d = &self.disks.d[i as usize];
+    fn wall_and_exit(&self, d: &Disk, cx: u32, cy: u32) -> (Option<(f64, Kind)>, f64) {
         let now = self.now;
         let g = self.field.g();
+        let (lo, hi) = self.grid.bounds_xy(cx, cy);
         let mut best: Option<(f64, Kind)> = None;
-        if let Some((dt, kind)) = self.boundary.wall_event(d.r.y, d.v.y, g) {
+        if self.boundary.wall_reachable(lo.y, hi.y)
+            && let Some((dt, kind)) = self.boundary.wall_event(d.r.y, d.v.y, g)
+        {
             best = Some(((d.t + dt).max(now), kind));
         }
         let wall_time = best.map_or(f64::INFINITY, |b| b.0);
-        let (lo, hi) = self.grid.bounds(d.cell);
         if let Some((t, kind)) = cell_exit(d.r, d.v, d.t, g, lo, hi, now)
             && best.is_none_or(|b| t < b.0)
         {
@@ -477,7 +480,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         let iu = i as usize;
         let old = self.disks.d[iu].cell;
         let (nx, ny) = (self.grid.nx, self.grid.ny);
-        let (mut cx, mut cy) = (old % nx, old / nx);
+        let (mut cx, mut cy) = self.grid.coords(old);
         let mut wrap = Vec2::zeros();
         let (dx, dy) = match kind {
             Kind::CrossLeft => (-1, 0),
@@ -558,5 +561,103 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             p += v;
         }
         (e, p)
+    }
+}
+
+/// Contact time (local) of disk `a` with the image of disk `b` at `b`'s
+/// position plus `s` (`s` read only if `SHIFTED`), or None if they recede or
+/// cannot touch before `horizon`.
+///
+/// A pure function of the two delayed states, and bitwise the same from
+/// either side (`pair_time(b, a, -s) == pair_time(a, b, s)`), which keeps
+/// restarts bit-identical without ordering the pair by index: the disk with
+/// the earlier state time is moved to the later one (a move by 0 is exact),
+/// `b - a` is exactly `-(a - b)`, the shift is applied last, and the contact
+/// kernel is symmetric under `(dr, dv) -> (-dr, -dv)`.
+#[inline(always)]
+fn pair_time<F: Field, const SHIFTED: bool>(
+    field: &F,
+    a: &Disk,
+    b: &Disk,
+    s: Vec2,
+    horizon: f64,
+) -> Option<f64> {
+    let (t0, mut dr, dv) = if a.t >= b.t {
+        let (rb, vb) = b.at(field, a.t);
+        (a.t, a.r - rb, a.v - vb)
+    } else {
+        let (ra, va) = a.at(field, b.t);
+        (b.t, ra - b.r, va - b.v)
+    };
+    if SHIFTED {
+        dr -= s;
+    }
+    // Cheap rejections before the square root: receding pairs (and a disk
+    // against itself: dr = dv = 0), and pairs that cannot touch before the
+    // horizon (the smaller root is at least c / (2 |b|); the factor's slack
+    // keeps round-off from pruning a contact right at the horizon).
+    let bq = dr.dot(&dv);
+    if bq >= 0.0 {
+        return None;
+    }
+    let c = dr.norm_squared() - 1.0;
+    if c > -2.000_001 * bq * (horizon - t0) {
+        return None;
+    }
+    time_to_contact_disk_disk(dr, dv, 1.0).map(|dt| t0 + dt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Disk, NONE, pair_time};
+    use edisks_geometry::{Gravity, NoField, Vec2};
+
+    /// A small deterministic generator (no dependency needed).
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn disk(s: &mut u64) -> Disk {
+        Disk {
+            r: Vec2::new(3.0 * lcg(s), 3.0 * lcg(s)),
+            v: Vec2::new(2.0 * lcg(s) - 1.0, 2.0 * lcg(s) - 1.0),
+            // Equal times are common (both just updated): make them so often.
+            t: if lcg(s) < 0.3 { 0.5 } else { lcg(s) },
+            next: NONE,
+            cell: 0,
+        }
+    }
+
+    /// Both disks of a pair predict the very same bits, whichever is first.
+    #[test]
+    fn pair_time_is_bitwise_symmetric() {
+        let mut s = 7;
+        let mut hits = 0;
+        for k in 0..200_000 {
+            let (a, b) = (disk(&mut s), disk(&mut s));
+            let shift = if k % 3 == 0 {
+                Vec2::new(-3.0, 0.0)
+            } else {
+                Vec2::zeros()
+            };
+            let g = Gravity { g: 0.004 };
+            let ab = pair_time::<_, true>(&g, &a, &b, shift, f64::INFINITY);
+            let ba = pair_time::<_, true>(&g, &b, &a, -shift, f64::INFINITY);
+            assert_eq!(ab.map(f64::to_bits), ba.map(f64::to_bits), "{a:?} {b:?}");
+            let ab = pair_time::<_, false>(&NoField, &a, &b, shift, f64::INFINITY);
+            let ba = pair_time::<_, false>(&NoField, &b, &a, shift, f64::INFINITY);
+            assert_eq!(ab.map(f64::to_bits), ba.map(f64::to_bits), "{a:?} {b:?}");
+            hits += usize::from(ab.is_some());
+        }
+        assert!(hits > 10_000, "too few contacts tested: {hits}");
+        // A disk never collides with itself.
+        let a = disk(&mut s);
+        assert_eq!(
+            pair_time::<_, false>(&NoField, &a, &a, Vec2::zeros(), f64::INFINITY),
+            None
+        );
     }
 }

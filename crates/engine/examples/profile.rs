@@ -1,0 +1,122 @@
+//! Repeatable profiling runs from saved relaxed states.
+//!
+//! `profile relax column LAMBDA CPP OUT.json`: the paper's system (N = 4000,
+//! r = 0.9) relaxed for CPP collisions per particle, saved as a checkpoint.
+//! `profile relax box N CPP OUT.json`: the elastic periodic box at packing
+//! fraction 0.5. `profile run column LAMBDA|box N IN.json EVENTS`: restores
+//! the checkpoint and runs EVENTS events (the part to measure with
+//! `valgrind --tool=callgrind --toggle-collect='*System*run*'`).
+
+use std::time::Instant;
+
+use edisks_engine::{
+    BoxKind, BoxSpec, Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene,
+    StartSpec, TopSpec, build, restore,
+};
+
+fn column(lambda: f64) -> Scene {
+    Scene {
+        domain: BoxSpec {
+            kind: BoxKind::Column,
+            width: Some(200.0),
+            height: None,
+            n: None,
+            layers: Some(20.0),
+            packing_fraction: None,
+            floor: FloorSpec::Thermal { temperature: 1.0 },
+            top: TopSpec::Open,
+        },
+        gravity: Some(GravitySpec {
+            g: None,
+            lambda: Some(lambda),
+        }),
+        collisions: CollisionSpec {
+            restitution: 0.9,
+            tc: None,
+        },
+        start: StartSpec::default(),
+        run: RunSpec::default(),
+    }
+}
+
+fn elastic_box(n: usize) -> Scene {
+    Scene {
+        domain: BoxSpec {
+            kind: BoxKind::Periodic,
+            width: None,
+            height: None,
+            n: Some(n),
+            layers: None,
+            packing_fraction: Some(0.5),
+            floor: FloorSpec::default(),
+            top: TopSpec::Open,
+        },
+        gravity: None,
+        collisions: CollisionSpec::default(),
+        start: StartSpec::default(),
+        run: RunSpec::default(),
+    }
+}
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let usage = "profile relax|run column LAMBDA|box N CPP|IN.json OUT.json|EVENTS";
+    assert!(a.len() == 6, "{usage}");
+    let scene = match a[2].as_str() {
+        "column" => column(a[3].parse().expect("lambda")),
+        "box" => elastic_box(a[3].parse().expect("n")),
+        _ => panic!("{usage}"),
+    };
+    match a[1].as_str() {
+        "relax" => {
+            let cpp: f64 = a[4].parse().expect("cpp");
+            let mut sim = build(&scene, None, ()).expect("build");
+            let n = sim.info().n as f64;
+            let t = Instant::now();
+            sim.advance(Limits {
+                until_collisions: (cpp * n) as u64,
+                ..Limits::default()
+            })
+            .expect("relax");
+            let ck = sim.checkpoint();
+            std::fs::write(&a[5], serde_json::to_string(&ck).expect("json")).expect("write");
+            eprintln!(
+                "relaxed in {:.1} s: {:?}",
+                t.elapsed().as_secs_f64(),
+                sim.counters()
+            );
+        }
+        "run" => {
+            let ck: Checkpoint =
+                serde_json::from_str(&std::fs::read_to_string(&a[4]).expect("read"))
+                    .expect("checkpoint");
+            let events: u64 = a[5].parse().expect("events");
+            let mut sim = restore(&scene, &ck, ()).expect("restore");
+            let c0 = sim.counters();
+            let t = Instant::now();
+            sim.advance(Limits {
+                max_events: events,
+                ..Limits::default()
+            })
+            .expect("run");
+            let dt = t.elapsed().as_secs_f64();
+            let c1 = sim.counters();
+            let ev = (c1.events - c0.events) as f64;
+            let col = (c1.collisions - c0.collisions) as f64;
+            let cross = (c1.cell_crossings - c0.cell_crossings) as f64;
+            let floor = (c1.floor_hits - c0.floor_hits) as f64;
+            let stale = (c1.stale - c0.stale) as f64;
+            println!(
+                "{:.3e} events/s, {:.3e} collisions/s; per event: collisions {:.3}, crossings {:.3}, floor {:.3}, stale {:.3}; min pair {:.12}",
+                ev / dt,
+                col / dt,
+                col / ev,
+                cross / ev,
+                floor / ev,
+                stale / ev,
+                sim.audit().min_pair_distance
+            );
+        }
+        _ => panic!("{usage}"),
+    }
+}
