@@ -15,7 +15,7 @@ mod heap;
 mod lazy;
 mod queue;
 
-pub use calendar::CalendarQueue;
+pub use calendar::{CalendarQueue, CalendarStats};
 pub use heap::HeapQueue;
 pub use lazy::{Event, LazyScheduler, NO_PARTNER, Popped};
 pub use queue::EventQueue;

@@ -1,0 +1,296 @@
+//! Unit tests of the calendar's internal invariants.
+
+use super::*;
+use crate::HeapQueue;
+
+impl<T: Copy> CalendarQueue<T> {
+    /// Panics unless every structural invariant holds.
+    fn check(&self) {
+        let vb = |key| self.vbucket(time_of(key));
+        let mut near = 0;
+        for (slot, &head) in self.heads.iter().enumerate() {
+            let mut cur = head;
+            while cur != NIL {
+                let n = &self.nodes[cur as usize];
+                let v = vb(n.key);
+                assert_eq!(self.slot(v), slot, "entry in the wrong bucket");
+                assert!(v > self.cursor, "bucket entry before the cursor");
+                assert!(
+                    self.ahead(v) < self.heads.len() as u64,
+                    "bucket entry beyond the year"
+                );
+                near += 1;
+                cur = n.next;
+            }
+        }
+        assert_eq!(near, self.near_len);
+        let parts = self.current.len() + self.late.len() + self.near_len + self.far.len();
+        assert_eq!(parts, self.len);
+        for f in self.current.iter().chain(self.late.iter()) {
+            assert!(vb(f.key) <= self.cursor, "current entry after the cursor");
+        }
+        for w in self.current.windows(2) {
+            assert!(w[1].ascending(&w[0]).is_lt(), "current not sorted");
+        }
+        for f in self.far.iter() {
+            let v = vb(f.key);
+            assert!(
+                v > self.cursor && self.ahead(v) >= self.heads.len() as u64,
+                "far entry within the year"
+            );
+        }
+        let far_min = self.far.peek().map_or(i64::MAX, |f| vb(f.key));
+        assert_eq!(self.far_vbucket, far_min);
+        for f in self.current.iter().chain(&self.late).chain(&self.far) {
+            let n = &self.nodes[f.idx as usize];
+            assert_eq!((n.key, n.seq), (f.key, f.seq));
+        }
+        let mut free = 0;
+        let mut cur = self.free;
+        while cur != NIL {
+            free += 1;
+            cur = self.nodes[cur as usize].next;
+        }
+        assert_eq!(free + self.len(), self.nodes.len(), "lost nodes");
+        assert!(self.heads.len().is_power_of_two() && self.heads.len() >= MIN_BUCKETS);
+    }
+}
+
+/// Drives both queues with the same pushes and compares every pop.
+fn agree(times: &[f64]) {
+    let mut c = CalendarQueue::new();
+    let mut h = HeapQueue::new();
+    for (i, &t) in times.iter().enumerate() {
+        c.push(t, i);
+        h.push(t, i);
+        if i % 97 == 0 {
+            c.check();
+        }
+        if i % 3 == 2 {
+            assert_eq!(c.pop(), h.pop());
+        }
+    }
+    c.check();
+    while let Some(e) = h.pop() {
+        assert_eq!(c.peek_time(), Some(e.0));
+        assert_eq!(c.pop(), Some(e));
+    }
+    assert_eq!(c.pop(), None);
+    c.check();
+}
+
+#[test]
+fn pops_in_time_then_insertion_order() {
+    let mut q = CalendarQueue::new();
+    for (i, t) in [3.0, 1.0, 2.0, 1.0, -0.0, 0.0, 1.0].into_iter().enumerate() {
+        q.push(t, i);
+    }
+    let order: Vec<usize> = std::iter::from_fn(|| q.pop().map(|(_, i)| i)).collect();
+    assert_eq!(order, vec![4, 5, 1, 3, 6, 2, 0]);
+    assert!(q.is_empty());
+}
+
+#[test]
+fn empty_queue() {
+    let mut q = CalendarQueue::<u8>::new();
+    assert_eq!(q.pop(), None);
+    assert_eq!(q.peek_time(), None);
+    assert_eq!(q.len(), 0);
+    q.check();
+}
+
+#[test]
+fn grows_and_shrinks() {
+    let mut q = CalendarQueue::new();
+    for i in 0..10_000u32 {
+        q.push(f64::from(i.wrapping_mul(2_654_435_761) % 10_007), i);
+    }
+    assert!(q.stats().buckets >= 10_000 / 2);
+    q.check();
+    let mut last = f64::NEG_INFINITY;
+    while let Some((t, _)) = q.pop() {
+        assert!(t >= last);
+        last = t;
+    }
+    assert_eq!(q.stats().buckets, MIN_BUCKETS);
+    q.check();
+}
+
+#[test]
+fn far_outliers_wait_in_the_overflow_heap() {
+    let mut q = CalendarQueue::new();
+    for i in 0..1000 {
+        q.push(f64::from(i) * 1e-3, i);
+    }
+    for i in 0..5 {
+        q.push(1e9 + f64::from(i), 1000 + i);
+    }
+    q.check();
+    let s = q.stats();
+    assert!(s.far >= 5);
+    assert!(s.width < 1e-2, "outliers inflated the width: {s:?}");
+    let popped: Vec<i32> = std::iter::from_fn(|| q.pop().map(|(_, i)| i)).collect();
+    assert_eq!(popped, (0..1005).collect::<Vec<_>>());
+}
+
+#[test]
+fn extreme_and_negative_times() {
+    let mut times = vec![
+        f64::MAX,
+        -f64::MAX,
+        1e300,
+        -1e300,
+        0.0,
+        -0.0,
+        1e-320,
+        -1e-320,
+    ];
+    for i in 0..200 {
+        let x = f64::from(i);
+        times.push(-x * 1e-3);
+        times.push((x - 100.0) * 1e5);
+        times.push(if i % 2 == 0 { 1e6 } else { -1e-6 });
+    }
+    agree(&times);
+}
+
+#[test]
+fn twelve_decades() {
+    let mut times = Vec::new();
+    let mut x = 0.123_456_789_f64;
+    for i in 0..5000 {
+        x = (x * 3.987_654_321).fract();
+        let t = 10f64.powf(-6.0 + 12.0 * x);
+        times.push(if i % 5 == 0 { -t } else { t });
+    }
+    agree(&times);
+}
+
+#[test]
+fn saturated_bucket_numbers() {
+    // Widths near 1 put these at the ends of the i64 range.
+    agree(&[
+        f64::MAX,
+        f64::MAX,
+        1e300,
+        f64::MAX,
+        0.0,
+        -f64::MAX,
+        -f64::MAX,
+        1.0,
+    ]);
+    let mut q = CalendarQueue::new();
+    for i in 0..40 {
+        q.push(f64::MAX, i);
+    }
+    q.push(-f64::MAX, 40);
+    q.check();
+    assert_eq!(q.pop(), Some((-f64::MAX, 40)));
+    for i in 0..40 {
+        assert_eq!(q.pop(), Some((f64::MAX, i)));
+    }
+    assert_eq!(q.pop(), None);
+}
+
+#[test]
+fn push_into_the_past() {
+    let mut q = CalendarQueue::new();
+    let mut h = HeapQueue::new();
+    for i in 0..500 {
+        q.push(f64::from(i), i);
+        h.push(f64::from(i), i);
+    }
+    for _ in 0..250 {
+        assert_eq!(q.pop(), h.pop());
+    }
+    for i in 0..50 {
+        let t = -1e4 + f64::from(i);
+        q.push(t, 1000 + i);
+        h.push(t, 1000 + i);
+    }
+    q.check();
+    while let Some(e) = h.pop() {
+        assert_eq!(q.pop(), Some(e));
+    }
+}
+
+#[test]
+fn direct_search_jumps_over_an_empty_year() {
+    let mut q = CalendarQueue::new();
+    for i in 0..100 {
+        q.push(f64::from(i), i);
+    }
+    let year = q.stats().width * q.stats().buckets as f64;
+    q.push(99.0 + 3.0 * year, 100);
+    for i in 0..100 {
+        assert_eq!(q.pop().map(|(_, i)| i), Some(i));
+    }
+    q.check();
+    assert_eq!((q.stats().far, q.near_len), (1, 0));
+    let jumps = q.stats().direct_searches;
+    assert_eq!(q.pop().map(|(_, i)| i), Some(100));
+    assert_eq!(q.stats().direct_searches, jumps + 1);
+}
+
+#[test]
+fn retunes_when_the_density_drifts() {
+    let mut q = CalendarQueue::new();
+    for i in 0..1000 {
+        q.push(f64::from(i), ());
+    }
+    // Same count, a thousandfold denser: every old entry is replaced by one
+    // of a tight cluster far ahead, which the hold then keeps as dense.
+    for i in 0..1000 {
+        q.pop().unwrap();
+        q.push(1e6 + f64::from(i) * 1e-3, ());
+    }
+    for _ in 0..20_000 {
+        let t = q.pop().unwrap().0;
+        q.push(t + 1.0, ());
+    }
+    q.check();
+    let s = q.stats();
+    assert!(
+        s.retunes >= 1 && s.width < 0.01,
+        "width did not follow the density: {s:?}"
+    );
+}
+
+#[test]
+fn clear_resets_ties_and_keeps_working() {
+    let mut q = CalendarQueue::new();
+    for i in 0..100 {
+        q.push(f64::from(i % 7), i);
+    }
+    q.clear();
+    assert!(q.is_empty());
+    q.check();
+    for i in 0..10 {
+        q.push(5.0, i);
+    }
+    for i in 0..10 {
+        assert_eq!(q.pop(), Some((5.0, i)));
+    }
+    assert_eq!(q.pop(), None);
+}
+
+#[test]
+fn steady_hold_does_not_allocate_nodes() {
+    let mut q = CalendarQueue::new();
+    for i in 0..4096 {
+        q.push(f64::from(i) * 0.25, i);
+    }
+    let slab = q.nodes.len();
+    for _ in 0..100_000 {
+        let (t, i) = q.pop().unwrap();
+        q.push(t + 1024.0 * 0.25, i);
+    }
+    assert_eq!(q.nodes.len(), slab);
+    q.check();
+}
+
+#[test]
+#[should_panic(expected = "finite")]
+fn rejects_infinite_times() {
+    CalendarQueue::new().push(f64::INFINITY, ());
+}

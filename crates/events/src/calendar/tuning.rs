@@ -1,0 +1,79 @@
+//! When to rebuild: on the entry count, and on the work operations do.
+
+use super::CalendarQueue;
+
+/// Work counters that decide when to re-estimate the width.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Tuning {
+    /// Work units spent since the last check.
+    pub cost: u64,
+    /// Operations (pushes and pops) left before the next check.
+    countdown: u64,
+    /// Operations between checks.
+    window: u64,
+    /// Window multiplier, raised while re-tuning does not help.
+    backoff: u64,
+}
+
+/// Average work units per operation above which the width is re-estimated.
+/// A well-tuned queue spends about 1-2: one per entry loaded from a bucket
+/// and one per bucket stepped over, plus the depth of the heaps touched.
+const RETUNE_COST: u64 = 4;
+/// Work units charged for a trip through the far heap, beyond its depth.
+const FAR_COST: u64 = 2;
+
+/// Work units of a push into, or pop from, a heap of `len` entries.
+#[inline]
+pub(super) fn far_trip(len: usize) -> u64 {
+    FAR_COST + u64::from(len.max(1).ilog2())
+}
+/// Shortest re-tuning window, in operations.
+const MIN_WINDOW: u64 = 1024;
+/// Largest window multiplier.
+const MAX_BACKOFF: u64 = 64;
+
+impl<T: Copy> CalendarQueue<T> {
+    /// Starts a new window (after a rebuild, keeping the backoff only if
+    /// asked).
+    pub(super) fn reset_tuning(&mut self, keep_backoff: bool) {
+        let backoff = if keep_backoff { self.tuning.backoff } else { 1 };
+        let window = (2 * self.len as u64).max(MIN_WINDOW) * backoff;
+        self.tuning = Tuning {
+            cost: 0,
+            countdown: window,
+            window,
+            backoff,
+        };
+    }
+
+    /// Counts an operation down to the next re-tuning check.
+    #[inline]
+    pub(super) fn tick(&mut self) {
+        self.tuning.countdown -= 1;
+        if self.tuning.countdown == 0 {
+            self.check_tuning();
+        }
+    }
+
+    /// Rebuilds with a fresh width if the last window's operations were
+    /// expensive; backs off while that does not help.
+    #[cold]
+    fn check_tuning(&mut self) {
+        self.stats.cost_per_op = self.tuning.cost as f64 / self.tuning.window as f64;
+        if self.tuning.cost > RETUNE_COST * self.tuning.window {
+            self.stats.retunes += 1;
+            self.rebuild(self.heads.len());
+            self.tuning.backoff = (self.tuning.backoff * 2).min(MAX_BACKOFF);
+        } else {
+            self.tuning.backoff = 1;
+        }
+        self.reset_tuning(true);
+    }
+
+    /// Rebuilds for a new entry count.
+    #[cold]
+    pub(super) fn resize(&mut self, buckets: usize) {
+        self.rebuild(buckets);
+        self.reset_tuning(false);
+    }
+}
