@@ -87,6 +87,9 @@ pub trait Observer {
     /// True if `collision` or `wall` do anything (lets the engine skip
     /// building records).
     const WANTS_EVENTS: bool = false;
+    /// False if `sample` does nothing (lets the engine skip synchronising
+    /// every disk for a snapshot nobody reads).
+    const WANTS_SAMPLES: bool = true;
     /// One sample of the uniform time grid.
     fn sample(&mut self, _snapshot: &Snapshot<'_>) {}
     /// One disk-disk collision.
@@ -95,13 +98,20 @@ pub trait Observer {
     fn wall(&mut self, _w: &WallRecord) {}
 }
 
-impl Observer for () {}
+impl Observer for () {
+    const WANTS_SAMPLES: bool = false;
+}
 
 impl<A: Observer, B: Observer> Observer for (A, B) {
     const WANTS_EVENTS: bool = A::WANTS_EVENTS || B::WANTS_EVENTS;
+    const WANTS_SAMPLES: bool = A::WANTS_SAMPLES || B::WANTS_SAMPLES;
     fn sample(&mut self, s: &Snapshot<'_>) {
-        self.0.sample(s);
-        self.1.sample(s);
+        if A::WANTS_SAMPLES {
+            self.0.sample(s);
+        }
+        if B::WANTS_SAMPLES {
+            self.1.sample(s);
+        }
     }
     fn collision(&mut self, c: &CollisionRecord) {
         if A::WANTS_EVENTS {

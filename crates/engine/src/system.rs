@@ -246,7 +246,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             if clock.next > t {
                 break;
             }
-            self.take_sample(clock.next, clock.index);
+            if O::WANTS_SAMPLES {
+                self.take_sample(clock.next, clock.index);
+            }
             let c = self.sampling.as_mut().expect("sampling");
             c.index += 1;
             c.next += c.interval;
