@@ -12,54 +12,7 @@
 
 use std::time::Instant;
 
-use edisks::engine::{
-    BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene, Simulation,
-    StartSpec, TopSpec, build,
-};
-
-fn column(nw: f64, nh: f64, lambda: f64, r: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(nw),
-            height: None,
-            n: None,
-            layers: Some(nh),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec {
-            restitution: r,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
-}
-
-fn elastic_box(n: usize, phi: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Periodic,
-            width: None,
-            height: None,
-            n: Some(n),
-            layers: None,
-            packing_fraction: Some(phi),
-            floor: FloorSpec::default(),
-            top: TopSpec::Open,
-        },
-        gravity: None,
-        collisions: CollisionSpec::default(),
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
-}
+use edisks::engine::{Limits, Scene, Simulation, build};
 
 /// Runs `events` in `chunks`, auditing after each; returns the worst values.
 fn audited(sim: &mut dyn Simulation<()>, events: u64, chunks: u64, name: &str) -> (f64, f64, f64) {
@@ -95,7 +48,7 @@ fn check(ok: bool, what: &str) -> bool {
 }
 
 fn elastic(ok: &mut bool) {
-    let mut sim = build(&elastic_box(4000, 0.5), None, ()).expect("build");
+    let mut sim = build(&Scene::periodic(4000, 0.5, 1.0), None, ()).expect("build");
     let (d, e, p) = audited(
         sim.as_mut(),
         10_000_000,
@@ -108,7 +61,7 @@ fn elastic(ok: &mut bool) {
 }
 
 fn paper(ok: &mut bool) {
-    let mut sim = build(&column(200.0, 20.0, 250.0, 0.9), None, ()).expect("build");
+    let mut sim = build(&Scene::paper(250.0), None, ()).expect("build");
     let (d, e, p) = audited(
         sim.as_mut(),
         10_000_000,
@@ -120,7 +73,7 @@ fn paper(ok: &mut bool) {
 }
 
 fn dense(ok: &mut bool) {
-    let mut sim = build(&column(200.0, 20.0, 25.0, 0.9), None, ()).expect("build");
+    let mut sim = build(&Scene::paper(25.0), None, ()).expect("build");
     let (d, e, p) = audited(
         sim.as_mut(),
         100_000_000,
@@ -136,7 +89,7 @@ fn long(ok: &mut bool) {
     // 1000 tau: trajectories diverge (chaos), statistics must not.
     let mut means = Vec::new();
     for interval in [10.0, 1000.0] {
-        let mut s = column(200.0, 20.0, 250.0, 0.9);
+        let mut s = Scene::paper(250.0);
         s.run.rebase_interval = interval;
         let mut sim = build(&s, None, ()).expect("build");
         sim.advance(Limits {

@@ -3,63 +3,19 @@
 
 use edisks::bath::{RngState, rng_from_seed};
 use edisks::engine::{
-    BoxKind, BoxSpec, CHECKPOINT_FORMAT, Checkpoint, CollisionSpec, Counters, DiskState, FloorSpec,
-    GravitySpec, Ledger, RunSpec, Scene, Simulation, StartSpec, TopSpec,
+    BoxKind, CHECKPOINT_FORMAT, Checkpoint, Counters, DiskState, Ledger, Scene, Simulation,
 };
 
 /// A column of `nw` x `nh` disks over a thermal floor at Lambda.
 pub fn column(nw: f64, nh: f64, lambda: f64, r: f64, tc: Option<f64>) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(nw),
-            height: None,
-            n: None,
-            layers: Some(nh),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec { restitution: r, tc },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
-}
-
-/// A periodic box of `n` disks at packing fraction `phi`.
-pub fn periodic(n: usize, phi: f64, r: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Periodic,
-            width: None,
-            height: None,
-            n: Some(n),
-            layers: None,
-            packing_fraction: Some(phi),
-            floor: FloorSpec::default(),
-            top: TopSpec::Open,
-        },
-        gravity: None,
-        collisions: CollisionSpec {
-            restitution: r,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
-}
-
-/// A periodic box of the given size.
-pub fn periodic_box(n: usize, width: f64, height: f64) -> Scene {
-    let mut s = periodic(n, 0.1, 1.0);
-    s.domain.packing_fraction = None;
-    s.domain.width = Some(width);
-    s.domain.height = Some(height);
+    let mut s = Scene::column(nw, nh, lambda, r);
+    s.collisions.tc = tc;
     s
+}
+
+/// A periodic box of the given size (elastic).
+pub fn periodic_box(n: usize, width: f64, height: f64) -> Scene {
+    Scene::periodic_box(n, width, height)
 }
 
 /// A state to start from: disks at `r` with velocities `v` at time 0.

@@ -2,10 +2,7 @@
 
 use std::time::Instant;
 
-use edisks_engine::{
-    BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene, StartSpec,
-    TopSpec, build,
-};
+use edisks_engine::{Limits, Scene, build};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -13,28 +10,7 @@ fn main() {
     let events: u64 = args
         .get(2)
         .map_or(10_000_000, |s| s.parse().expect("events"));
-    let scene = Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(200.0),
-            height: None,
-            n: None,
-            layers: Some(20.0),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec {
-            restitution: 0.9,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    };
+    let scene = Scene::paper(lambda);
     let mut sim = build(&scene, None, ()).expect("build");
     let t0 = Instant::now();
     sim.advance(Limits {

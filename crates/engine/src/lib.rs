@@ -22,6 +22,7 @@ mod exit;
 mod init;
 mod kind;
 mod observer;
+mod presets;
 mod rules;
 mod scene;
 mod sim_impl;

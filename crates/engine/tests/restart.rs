@@ -1,61 +1,18 @@
 //! A run continued from a checkpoint is bit-identical to an uninterrupted one.
 
-use edisks_engine::{
-    BoxKind, BoxSpec, Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene,
-    StartSpec, TopSpec, build, restore,
-};
+use edisks_engine::{Checkpoint, Limits, Scene, build, restore};
 
 fn column(lambda: f64, tc: Option<f64>) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(30.0),
-            height: None,
-            n: None,
-            layers: Some(8.0),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec {
-            restitution: 0.9,
-            tc,
-        },
-        start: StartSpec::default(),
-        run: RunSpec {
-            rebase_interval: 7.0,
-            ..RunSpec::default()
-        },
-    }
+    let mut s = Scene::column(30.0, 8.0, lambda, 0.9);
+    s.collisions.tc = tc;
+    s.run.rebase_interval = 7.0;
+    s
 }
 
 fn periodic() -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Periodic,
-            width: None,
-            height: None,
-            n: Some(300),
-            layers: None,
-            packing_fraction: Some(0.4),
-            floor: FloorSpec::default(),
-            top: TopSpec::Open,
-        },
-        gravity: None,
-        collisions: CollisionSpec {
-            restitution: 1.0,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec {
-            rebase_interval: 3.0,
-            ..RunSpec::default()
-        },
-    }
+    let mut s = Scene::periodic(300, 0.4, 1.0);
+    s.run.rebase_interval = 3.0;
+    s
 }
 
 fn roundtrip(ck: &Checkpoint) -> Checkpoint {

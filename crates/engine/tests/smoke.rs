@@ -1,52 +1,13 @@
 //! End-to-end checks of the engine on small systems.
 
-use edisks_engine::{
-    BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene, StartSpec,
-    TopSpec, build,
-};
+use edisks_engine::{Limits, Scene, build};
 
 fn elastic_box(n: usize, phi: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Periodic,
-            width: None,
-            height: None,
-            n: Some(n),
-            layers: None,
-            packing_fraction: Some(phi),
-            floor: FloorSpec::default(),
-            top: TopSpec::Open,
-        },
-        gravity: None,
-        collisions: CollisionSpec::default(),
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
+    Scene::periodic(n, phi, 1.0)
 }
 
 fn column(nw: f64, nh: f64, lambda: f64, r: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(nw),
-            height: None,
-            n: None,
-            layers: Some(nh),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec {
-            restitution: r,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
+    Scene::column(nw, nh, lambda, r)
 }
 
 #[test]
