@@ -4,20 +4,37 @@
 //! CSV tables, final.xyz, state.json, checkpoint.json); `edisks run --resume
 //! DIR` continues an interrupted run bit for bit. Exit status: 0 done, 1 the
 //! run failed, 2 bad input, 130 interrupted by SIGINT (checkpoint written).
+//! `edisks sweep` runs one scene over a list of parameter values (each point
+//! an `edisks run`), `edisks report DIR` merges a sweep's points into
+//! sweep.csv, figures and the reproduction report, `edisks plot DIR` draws
+//! the figures only.
 
 mod checksum;
+mod cli_sweep;
 mod csv;
 mod driver;
 mod envelope;
 mod error;
 mod locate;
+mod manifest;
+mod markdown;
+mod merge;
 mod outdir;
 mod overrides;
+mod paper;
+mod phases;
+mod plot;
+mod points_data;
 mod progress;
+mod report;
 mod run_file;
 mod scene_file;
 mod signals;
 mod summary;
+mod sweep;
+mod sweep_plan;
+mod sweep_spec;
+mod table;
 mod xyz;
 
 use std::path::PathBuf;
@@ -40,6 +57,12 @@ struct Cli {
 enum Command {
     /// Run a scene file (or continue a run with --resume DIR).
     Run(RunArgs),
+    /// Run a scene over a list of values of one parameter (resumable).
+    Sweep(cli_sweep::SweepArgs),
+    /// Merge a sweep's finished points: sweep.csv, phases, figures, report.
+    Report(cli_sweep::ReportArgs),
+    /// Draw a sweep's figures only.
+    Plot(cli_sweep::PlotArgs),
 }
 
 #[derive(Debug, Args)]
@@ -71,7 +94,12 @@ struct RunArgs {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let Command::Run(args) = cli.command;
+    let args = match cli.command {
+        Command::Run(args) => args,
+        Command::Sweep(a) => return cli_sweep::sweep(a),
+        Command::Report(a) => return cli_sweep::report(a),
+        Command::Plot(a) => return cli_sweep::plot(a),
+    };
     let result = run(args);
     match result {
         Ok(Outcome::Complete(line)) => {

@@ -1,0 +1,158 @@
+//! The command-line faces of `edisks sweep`, `edisks report` and
+//! `edisks plot`: arguments and exit statuses.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use crate::error;
+use crate::sweep::{self, SweepOptions, SweepOutcome};
+use crate::sweep_spec::CliSweep;
+
+/// `edisks sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// A scene file (with --param and --values or --range), or a sweep file
+    /// (a `[sweep]` table; see scenes/sweeps/).
+    file: PathBuf,
+    /// The dotted scene key to sweep, e.g. gravity.lambda.
+    #[arg(long, value_name = "KEY")]
+    param: Option<String>,
+    /// Comma-separated values, e.g. 25,100,250.
+    #[arg(long, value_name = "LIST", conflicts_with = "range")]
+    values: Option<String>,
+    /// start:stop:step (stop included when on the grid).
+    #[arg(long, value_name = "A:B:S")]
+    range: Option<String>,
+    /// Independent runs (own seeds) per value [default: 1 or the file's].
+    #[arg(long, value_name = "K")]
+    replicas: Option<u32>,
+    /// Sweep folder [default: the file's `out`, or runs/<file stem>].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Points run at once (each single-threaded) [default: all cores].
+    #[arg(long, short, value_name = "J")]
+    jobs: Option<usize>,
+    /// Override a scene key for every point (repeatable; after the file's).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Checkpoint interval of each point in wall seconds [default: 60].
+    #[arg(long, value_name = "S")]
+    checkpoint_seconds: Option<f64>,
+    /// Write manifest.json and commands.txt only.
+    #[arg(long)]
+    dry_run: bool,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// Runs `edisks sweep`: 0 all done, 1 some point failed, 2 bad input,
+/// 130/143 interrupted (run it again to resume).
+pub fn sweep(a: SweepArgs) -> ExitCode {
+    let cli = CliSweep {
+        file: a.file,
+        param: a.param,
+        values: a.values,
+        range: a.range,
+        replicas: a.replicas,
+        out: a.out,
+        sets: a.sets,
+        checkpoint_seconds: a.checkpoint_seconds,
+    };
+    let opts = SweepOptions {
+        jobs: a.jobs,
+        dry_run: a.dry_run,
+        quiet: a.quiet,
+    };
+    match sweep::sweep(&cli, &opts) {
+        Ok(SweepOutcome::Done) => ExitCode::from(error::EXIT_OK),
+        Ok(SweepOutcome::Failed(n)) => {
+            eprintln!("error: {n} point(s) failed; see their run.log");
+            ExitCode::from(error::EXIT_RUNTIME)
+        }
+        Ok(SweepOutcome::Interrupted(sig)) => {
+            eprintln!("interrupted: run the same sweep command again to resume");
+            ExitCode::from(crate::signals::exit_status(sig))
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(error::exit_status(&e))
+        }
+    }
+}
+
+/// `edisks report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The sweep folder (holds manifest.json).
+    dir: PathBuf,
+    /// Write the reproduction report here (Markdown).
+    #[arg(long, value_name = "FILE")]
+    markdown: Option<PathBuf>,
+    /// Figure folder [default: DIR/figures].
+    #[arg(long, value_name = "DIR")]
+    figures: Option<PathBuf>,
+    /// Write sweep.csv (and the report) without figures.
+    #[arg(long)]
+    no_figures: bool,
+    /// PNG figures only.
+    #[arg(long)]
+    no_svg: bool,
+}
+
+/// `edisks plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// The sweep folder (holds manifest.json).
+    dir: PathBuf,
+    /// Figure folder [default: DIR/figures].
+    #[arg(long, value_name = "DIR")]
+    figures: Option<PathBuf>,
+    /// PNG figures only.
+    #[arg(long)]
+    no_svg: bool,
+}
+
+fn finish(r: anyhow::Result<String>) -> ExitCode {
+    match r {
+        Ok(line) => {
+            println!("{line}");
+            ExitCode::from(error::EXIT_OK)
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(error::exit_status(&e))
+        }
+    }
+}
+
+fn command_line() -> String {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    args.insert(0, "edisks".into());
+    args.join(" ")
+}
+
+/// Runs `edisks report`.
+pub fn report(a: ReportArgs) -> ExitCode {
+    let opts = crate::report::ReportOptions {
+        markdown: a.markdown,
+        figures: a.figures,
+        no_figures: a.no_figures,
+        no_svg: a.no_svg,
+        command: command_line(),
+    };
+    finish(crate::report::report(&a.dir, &opts))
+}
+
+/// Runs `edisks plot`.
+pub fn plot(a: PlotArgs) -> ExitCode {
+    finish((|| {
+        let data = crate::points_data::load(&a.dir)?;
+        let phases = crate::phases::classify(&data);
+        let out = a.figures.unwrap_or_else(|| a.dir.join("figures"));
+        let figs = crate::report::draw(&data, &phases, &out, !a.no_svg)?;
+        Ok(format!("{}: {} figures", out.display(), figs.len()))
+    })())
+}

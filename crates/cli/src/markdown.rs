@@ -1,0 +1,733 @@
+//! The reproduction report (docs/reproduction.md), generated from a sweep:
+//! the study's size and cost, the phases and transitions, and for each
+//! figure our plot, the paper's statement (from `paper.rs`) and our numbers
+//! beside it with a verdict. Nothing in it is typed by hand.
+
+use std::fmt::Write as _;
+use std::path::{Component, Path, PathBuf};
+
+use crate::merge::Merged;
+use crate::paper::{self, reference};
+use crate::phases::{self, Phase, Phases};
+use crate::plot::Figure;
+use crate::plot::figures::rate_fit;
+use crate::points_data::{Group, SweepData};
+
+/// `to` relative to the folder `from` (both relative to the working folder
+/// or absolute), for links.
+pub fn relative(from: &Path, to: &Path) -> PathBuf {
+    let abs = |p: &Path| {
+        let p = if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            std::env::current_dir().unwrap_or_default().join(p)
+        };
+        let mut out = PathBuf::new();
+        for c in p.components() {
+            match c {
+                Component::CurDir => {}
+                Component::ParentDir => {
+                    out.pop();
+                }
+                c => out.push(c),
+            }
+        }
+        out
+    };
+    let (f, t) = (abs(from), abs(to));
+    let fc: Vec<_> = f.components().collect();
+    let tc: Vec<_> = t.components().collect();
+    let common = fc.iter().zip(&tc).take_while(|(a, b)| a == b).count();
+    let mut out = PathBuf::new();
+    for _ in common..fc.len() {
+        out.push("..");
+    }
+    for c in &tc[common..] {
+        out.push(c);
+    }
+    out
+}
+
+fn pm(m: Merged) -> String {
+    num_err(m.mean, m.error)
+}
+
+/// `v ± e` with the error to two significant digits.
+pub fn num_err(v: f64, e: f64) -> String {
+    if !v.is_finite() {
+        return "n/a".into();
+    }
+    if !(e.is_finite() && e > 0.0) {
+        return format!("{}", sig(v, 4));
+    }
+    let digits = (-(e.log10().floor()) + 1.0).max(0.0) as usize;
+    format!("{v:.digits$} ± {e:.digits$}")
+}
+
+fn sig(v: f64, n: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let d = (n - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.d$}")
+}
+
+/// Agreement of ours (with error) and the paper's number: within two
+/// standard errors or within `tol` relative (the paper gives 2-3 digits
+/// and no error).
+fn verdict(ours: Merged, paper: f64, tol: f64) -> String {
+    if !ours.mean.is_finite() {
+        return "not measured".into();
+    }
+    let d = ours.mean - paper;
+    let z = if ours.error.is_finite() && ours.error > 0.0 {
+        d / ours.error
+    } else {
+        f64::NAN
+    };
+    let rel = d / paper;
+    let z_txt = if z.is_finite() {
+        format!("{z:+.1} σ, ")
+    } else {
+        String::new()
+    };
+    let ok = z.abs() <= 2.0 || rel.abs() <= tol;
+    format!(
+        "**{}** ({z_txt}{:+.0} %)",
+        if ok { "agrees" } else { "disagrees" },
+        100.0 * rel
+    )
+}
+
+fn at(data: &SweepData, l: f64, key: &str) -> Merged {
+    data.at_lambda(l).map_or(
+        Merged {
+            mean: f64::NAN,
+            error: f64::NAN,
+            count: 0,
+        },
+        |g| g.get(key),
+    )
+}
+
+fn quote(key: &str) -> String {
+    let r = reference(key);
+    format!("> *Paper ({})*: {}.\n\n", r.source, r.statement)
+}
+
+fn image(
+    out: &mut String,
+    figs: &[Figure],
+    md: &Path,
+    fig_dir: &Path,
+    name: &str,
+    alt: &str,
+) -> bool {
+    if !figs.iter().any(|f| f.name == name) {
+        let _ = writeln!(
+            out,
+            "*(figure {name} not drawn: its data are not in this sweep)*\n"
+        );
+        return false;
+    }
+    let rel = relative(
+        md.parent().unwrap_or(Path::new("")),
+        &fig_dir.join(format!("{name}.png")),
+    );
+    let svg = rel.with_extension("svg");
+    let _ = writeln!(
+        out,
+        "![{alt}]({}) ([SVG]({}))\n",
+        rel.display(),
+        svg.display()
+    );
+    true
+}
+
+fn run_params(data: &SweepData) -> (f64, f64, f64) {
+    let s = &data.groups.first().map(|g| &g.first().summary);
+    let Some(s) = s else {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    };
+    let relax = s["scene"]["run"]["relax_collisions_per_particle"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let prod = s["scene"]["run"]["production_collisions_per_particle"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let r = s["scene"]["collisions"]["restitution"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    (relax, prod, r)
+}
+
+fn study(out: &mut String, data: &SweepData) {
+    let m = &data.manifest;
+    let (relax, prod, r) = run_params(data);
+    let runs: Vec<&crate::points_data::Run> = data.groups.iter().flat_map(|g| &g.runs).collect();
+    let wall: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.scalars.get("wall_seconds").map(|v| v.0))
+        .collect();
+    let cps: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.scalars.get("collisions_per_second").map(|v| v.0))
+        .collect();
+    let cpp: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.scalars.get("collisions_per_particle").map(|v| v.0))
+        .collect();
+    let total: f64 = wall.iter().sum();
+    let mn = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let mx = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lams: Vec<f64> = data.groups.iter().map(|g| g.lambda).collect();
+    let _ = writeln!(out, "## The study\n");
+    let _ = writeln!(
+        out,
+        "- System: N = {} disks, L_x = N_w = {} d (N_h = {:.0}), restitution r = {}, thermal floor at T_w = 1, open top; reduced units d = m = kT_w = 1, τ = √(m d²/kT_w), Λ = 1/g.",
+        m.n,
+        m.width,
+        m.n as f64 / m.width,
+        r
+    );
+    let _ = writeln!(
+        out,
+        "- Sweep: {} values of Λ from {:.1} to {:.1} (`{}` over {}), {} replica(s) each; {} points finished, {} not. Seeds: {}.",
+        data.groups.len(),
+        mn(&lams),
+        mx(&lams),
+        m.sweep.param,
+        m.sweep.scene.display(),
+        m.sweep.replicas,
+        runs.len(),
+        data.unfinished,
+        m.seed_rule
+    );
+    let paper_len = reference("run_length").value;
+    let _ = writeln!(
+        out,
+        "- Run length: relaxation {relax:.0} collisions per particle (nothing measured), then production {} collisions per particle (measured: {:.0} to {:.0}). The paper ran {paper_len:.0} per particle after relaxation: ours are {:.1} % of that, {:.1} times shorter, so our statistical errors are about √{:.1} = {:.1} times the paper's (for the same correlation times).",
+        sig(prod, 6),
+        mn(&cpp),
+        mx(&cpp),
+        100.0 * prod / paper_len,
+        paper_len / prod,
+        paper_len / prod,
+        (paper_len / prod).sqrt()
+    );
+    let _ = writeln!(
+        out,
+        "- Cost on this machine (2 shared cores, one point per core): {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point (sampling costs most at large Λ, where a fixed number of collisions spans the longest time). The paper's length would take about {:.0} core-hours at these speeds.",
+        total,
+        total / 3600.0,
+        mn(&wall),
+        mx(&wall),
+        mn(&cps),
+        mx(&cps),
+        total / 3600.0 * (relax + paper_len) / (relax + prod)
+    );
+    let _ = writeln!(
+        out,
+        "- Statistical errors: every time average is sampled on a uniform time grid and its standard error comes from Flyvbjerg-Petersen block averaging (plateau rule; docs/observables.md); ratios (μ, f, T) by the delta method. Replicas of one Λ are merged by the larger of the combined block error √(Σe²)/K and the spread s/√K. Errors are 1σ.\n"
+    );
+}
+
+fn phase_section(out: &mut String, data: &SweepData, ph: &Phases) {
+    let _ = writeln!(out, "## Phases and transition points\n");
+    let _ = writeln!(
+        out,
+        "Rule (crates/cli/src/phases.rs): a point is fluidized if f(H_fmax) − 2σ > {} (the flatness of an exponential PDF; the paper's \"sharp rise of f ... is clear evidence of the appearance of the fluidized holes\"), else CP. A fluidized point is GTP if C_vxvx(R)/C_vxvx(0) at H_Amax has its minimum over 0 < R ≤ L_x/2 at R ≥ {} L_x/2 and that minimum is negative (no negative minimum inside the range, C(L_x/2) < 0: Sec. III.D, IV.C), else LFP. Each transition is bracketed by the last point of the lower phase and the first point from which all higher points are in the upper phases; the estimate interpolates the signal's crossing of its threshold (log f for CL, the position of the minimum for LG); the uncertainty is half the bracket or the shift of the crossing when the signals move by 1σ, whichever is larger. Cross-check: the breaks of the best three-segment piecewise-linear least-squares fit of A_max(Λ) and of μ(Λ) (the paper's cusps).\n",
+        phases::F_THRESHOLD,
+        phases::ARGMIN_THRESHOLD
+    );
+    let _ = writeln!(
+        out,
+        "| Λ | phase | f(H_fmax) | holes fraction | longest hole (τ) | C(L_x/2)/C(0) | R_min/(L_x/2) | A_max | μ |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for (g, p) in data.groups.iter().zip(&ph.phase) {
+        let _ = writeln!(
+            out,
+            "| {:.1} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            g.lambda,
+            p.name(),
+            pm(g.get("flatness_max")),
+            pm(g.get("holes_fraction_mean")),
+            sig(g.get("hole_lifetime_max").mean, 3),
+            pm(g.get("vx_corr_half")),
+            sig(g.get("vx_corr_argmin_over_half").mean, 2),
+            pm(g.get("a_max")),
+            pm(g.get("mu")),
+        );
+    }
+    out.push('\n');
+    let tr = |t: Option<phases::Transition>| {
+        t.map_or("not found in this sweep".to_string(), |t| {
+            format!(
+                "{:.0} ± {:.0} (between Λ = {:.1} and {:.1})",
+                t.estimate, t.error, t.below, t.above
+            )
+        })
+    };
+    let cmp = |t: Option<phases::Transition>, p: f64| {
+        t.map_or(String::new(), |t| {
+            let z = (t.estimate - p) / t.error;
+            format!(
+                "; paper {p}: {}",
+                if z.abs() <= 1.0 {
+                    "**agrees** (within our uncertainty)".to_string()
+                } else {
+                    format!("**disagrees** ({z:+.1} uncertainties)")
+                }
+            )
+        })
+    };
+    let _ = writeln!(
+        out,
+        "- Λ_CL (CP → LFP): {}{}.",
+        tr(ph.cl),
+        cmp(ph.cl, paper::LAMBDA_CL)
+    );
+    let _ = writeln!(
+        out,
+        "- Λ_LG (LFP → GTP): {}{}.",
+        tr(ph.lg),
+        cmp(ph.lg, paper::LAMBDA_LG)
+    );
+    let cusp = |c: Option<(f64, f64)>| {
+        c.map_or("n/a".to_string(), |(a, b)| format!("Λ = {a:.1} and {b:.1}"))
+    };
+    let _ = writeln!(
+        out,
+        "- Cusps (three-segment fits): A_max at {}, μ at {}; the paper sees cusps of both at Λ ≈ {} and {}.",
+        cusp(ph.cusps_a),
+        cusp(ph.cusps_mu),
+        reference("cusp_cl").value,
+        reference("cusp_lg").value
+    );
+    if !ph.out_of_order.is_empty() {
+        let _ = writeln!(
+            out,
+            "- Out of order (a lower phase above a higher one; noise near a transition or a rule that does not fit): Λ = {}.",
+            ph.out_of_order
+                .iter()
+                .map(|l| format!("{l:.1}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    out.push('\n');
+}
+
+fn groups_in<'a>(data: &'a SweepData, ph: &Phases, phase: Phase) -> Vec<&'a Group> {
+    data.groups
+        .iter()
+        .zip(&ph.phase)
+        .filter(|(_, p)| **p == phase)
+        .map(|(g, _)| g)
+        .collect()
+}
+
+/// The report.
+pub fn report(
+    data: &SweepData,
+    ph: &Phases,
+    figs: &[Figure],
+    md: &Path,
+    fig_dir: &Path,
+    command: &str,
+) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "# Reproduction of M. Isobe, \"Bifurcations of a driven granular system under gravity\"\n\n\
+         *Generated by `{command}` from the sweep in `{}` ({}); do not edit: re-run the command. \
+         The paper's numbers come from crates/cli/src/paper.rs, with their sections.*\n",
+        data.dir.display(),
+        data.manifest.program
+    );
+    study(&mut o, data);
+    phase_section(&mut o, data, ph);
+    let _ = writeln!(o, "## Figures\n");
+
+    // Fig. 1
+    let _ = writeln!(o, "### Fig. 1: A_max and μ against Λ\n");
+    image(&mut o, figs, md, fig_dir, "fig01-amax-mu", "A_max and mu");
+    o.push_str(&quote("a_at_lg"));
+    o.push_str(&quote("cusp_cl"));
+    let a = at(data, 357.1, "a_max");
+    let _ = writeln!(
+        o,
+        "Ours: A_max(357.1) = {} against 0.48: {}. μ(357.1) = {}. Cusps: see the phase section (A_max breaks at {}).\n",
+        pm(a),
+        verdict(a, 0.48, 0.1),
+        pm(at(data, 357.1, "mu")),
+        ph.cusps_a
+            .map_or("n/a".into(), |(x, y)| format!("{x:.1} and {y:.1}"))
+    );
+
+    // Fig. 2
+    let _ = writeln!(
+        o,
+        "### Fig. 2: snapshots (Λ = 181.8, 250, 666.7; 100 τ apart)\n"
+    );
+    for t in ["a", "b", "c"] {
+        image(
+            &mut o,
+            figs,
+            md,
+            fig_dir,
+            &format!("fig02{t}-snapshots"),
+            "snapshots",
+        );
+    }
+    let _ = writeln!(
+        o,
+        "Disks drawn to scale (diameter 1, equal aspect), positions at the start of production and 100 τ and 200 τ later (from the displacement tables). The paper: a nearly close-packed bed with collective surface motion at 181.8 (CP), one hole blowing fast disks up at 250 (LFP), a destroyed layer with large density fluctuations at 666.7 (GTP).\n"
+    );
+
+    // Fig. 3
+    let _ = writeln!(o, "### Fig. 3: collision rate\n");
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig03-collision-rate",
+        "collision rate",
+    );
+    o.push_str(&quote("collision_rate"));
+    let l = rate_fit(data, ph, Phase::Lfp);
+    let g = rate_fit(data, ph, Phase::Gtp);
+    let txt = |f: Option<(f64, f64, f64, f64)>| {
+        f.map_or("n/a (fewer than 2 points)".to_string(), |(_, b, lo, hi)| {
+            format!("exp({b:.3e} Λ) over Λ = {lo:.1} to {hi:.1}")
+        })
+    };
+    let differ = match (l, g) {
+        (Some(l), Some(g)) => {
+            let ok = l.1 < 0.0 && g.1 < 0.0 && (l.1 / g.1 - 1.0).abs() > 0.2;
+            format!(
+                "{}: both decrease, with exponents in the ratio {:.2}",
+                if ok { "**agrees**" } else { "**disagrees**" },
+                l.1 / g.1
+            )
+        }
+        _ => "cannot tell".into(),
+    };
+    let _ = writeln!(
+        o,
+        "Ours: LFP {}; GTP {}; {}. In CP the rate rises steeply as Λ falls ({} at Λ = 25).\n",
+        txt(l),
+        txt(g),
+        differ,
+        pm(at(data, 25.0, "collision_rate"))
+    );
+
+    // Fig. 4
+    let _ = writeln!(o, "### Fig. 4: v_x PDFs at H_Amax\n");
+    image(&mut o, figs, md, fig_dir, "fig04-vx-pdf", "vx pdf");
+    let _ = writeln!(
+        o,
+        "> *Paper (Sec. III.B.4, Fig. 4)*: at 250 and 666.7 the PDFs deviate from a Gaussian, with more or less exponential tails; at 250 a narrow central part (the dense layer) and a wide tail (the holes); the centres are close to Gaussian.\n"
+    );
+    let _ = writeln!(
+        o,
+        "Ours: flatness of the H_Amax layer f(H_Amax) = {} (181.8), {} (250), {} (666.7), against 3 for a Gaussian.\n",
+        pm(at(data, 181.8, "flatness_at_h_amax")),
+        pm(at(data, 250.0, "flatness_at_h_amax")),
+        pm(at(data, 666.7, "flatness_at_h_amax"))
+    );
+
+    // Fig. 5
+    let _ = writeln!(o, "### Fig. 5: flatness f(H_fmax)\n");
+    image(&mut o, figs, md, fig_dir, "fig05-flatness", "flatness");
+    o.push_str(&quote("f_lfp"));
+    let f250 = at(data, 250.0, "flatness_max");
+    let lfp = groups_in(data, ph, Phase::Lfp);
+    let best = lfp
+        .iter()
+        .map(|g| (g.lambda, g.get("flatness_max")))
+        .max_by(|a, b| a.1.mean.total_cmp(&b.1.mean));
+    let _ = writeln!(
+        o,
+        "Ours: f(250) = {} against 19.0: {}. Largest f in LFP: {}. In CP f(H_fmax) = {} (Λ = 25) to {} (Λ = 181.8).\n",
+        pm(f250),
+        verdict(f250, 19.0, 0.1),
+        best.map_or("n/a".into(), |(l, m)| format!("{} at Λ = {l:.1}", pm(m))),
+        pm(at(data, 25.0, "flatness_max")),
+        pm(at(data, 181.8, "flatness_max"))
+    );
+
+    // Fig. 6
+    let _ = writeln!(
+        o,
+        "### Fig. 6: PDFs and two-component fits (Λ = 250, 476.2)\n"
+    );
+    image(&mut o, figs, md, fig_dir, "fig06-pdf-fits", "pdf fits");
+    o.push_str(&quote("f_250"));
+    o.push_str(&quote("p_476"));
+    let _ = writeln!(
+        o,
+        "| Λ = 250, all four free | ours | paper | verdict |\n|---|---|---|---|\n\
+         | σ_G | {} | 0.048 | {} |\n| x0/σ_G | {} | 1.7 | {} |\n| β | {} | 0.85 | {} |\n| p | {} | 0.25 | {} |\n| f of the fit | {} | 19.0 | {} |\n",
+        pm(at(data, 250.0, "fit_sigma_g")),
+        verdict(at(data, 250.0, "fit_sigma_g"), 0.048, 0.1),
+        pm(at(data, 250.0, "fit_x0_over_sigma_g")),
+        verdict(at(data, 250.0, "fit_x0_over_sigma_g"), 1.7, 0.1),
+        pm(at(data, 250.0, "fit_beta")),
+        verdict(at(data, 250.0, "fit_beta"), 0.85, 0.1),
+        pm(at(data, 250.0, "fit_p")),
+        verdict(at(data, 250.0, "fit_p"), 0.25, 0.1),
+        pm(at(data, 250.0, "fit_flatness")),
+        verdict(at(data, 250.0, "fit_flatness"), 19.0, 0.1),
+    );
+    let _ = writeln!(
+        o,
+        "With x0/σ_G = 1.7 and β = 0.85 held: p(250) = {} against 0.25: {}; p(476.2) = {} against 0.49: {}.\n",
+        pm(at(data, 250.0, "fit_fixed_p")),
+        verdict(at(data, 250.0, "fit_fixed_p"), 0.25, 0.1),
+        pm(at(data, 476.2, "fit_fixed_p")),
+        verdict(at(data, 476.2, "fit_fixed_p"), 0.49, 0.1)
+    );
+
+    // Fig. 7
+    let _ = writeln!(o, "### Fig. 7: weight p against Λ\n");
+    image(&mut o, figs, md, fig_dir, "fig07-weight-p", "weight p");
+    o.push_str(&quote("p_plateau"));
+    let gtp = groups_in(data, ph, Phase::Gtp);
+    let pl: Vec<String> = gtp
+        .iter()
+        .map(|g| format!("{} ({:.1})", pm(g.get("fit_fixed_p")), g.lambda))
+        .collect();
+    let pf: Vec<String> = lfp
+        .iter()
+        .map(|g| format!("{} ({:.1})", pm(g.get("fit_fixed_p")), g.lambda))
+        .collect();
+    let _ = writeln!(
+        o,
+        "Ours (held shape): LFP {}; GTP {}.\n",
+        if pf.is_empty() {
+            "none".into()
+        } else {
+            pf.join(", ")
+        },
+        if pl.is_empty() {
+            "none".into()
+        } else {
+            pl.join(", ")
+        }
+    );
+
+    // Fig. 8
+    let _ = writeln!(o, "### Fig. 8: H_fmax and H_Amax\n");
+    image(&mut o, figs, md, fig_dir, "fig08-heights", "heights");
+    let _ = writeln!(
+        o,
+        "> *Paper (Sec. III.C, Fig. 8)*: H_fmax ≈ H_Amax in LFP and GTP; H_fmax < H_Amax in CP.\n"
+    );
+    let cp = groups_in(data, ph, Phase::Cp);
+    let below = cp
+        .iter()
+        .filter(|g| g.get("h_fmax").mean < g.get("h_amax").mean)
+        .count();
+    let fl: Vec<&Group> = lfp.iter().chain(gtp.iter()).copied().collect();
+    let mean_gap = fl
+        .iter()
+        .map(|g| (g.get("h_fmax").mean - g.get("h_amax").mean).abs())
+        .sum::<f64>()
+        / fl.len().max(1) as f64;
+    let _ = writeln!(
+        o,
+        "Ours: H_fmax < H_Amax at {below} of {} CP points; in LFP and GTP the mean |H_fmax − H_Amax| is {mean_gap:.1} d over {} points.\n",
+        cp.len(),
+        fl.len()
+    );
+
+    // Fig. 9
+    let _ = writeln!(o, "### Fig. 9: A_max and A(H_fmax) in CP\n");
+    image(&mut o, figs, md, fig_dir, "fig09-cp-packing", "cp packing");
+    o.push_str(&quote("a_hfmax_cp"));
+    let ah: Vec<(f64, f64)> = cp
+        .iter()
+        .map(|g| {
+            (
+                g.get("packing_fraction_at_h_fmax").mean,
+                g.get("packing_fraction_at_h_fmax").error,
+            )
+        })
+        .filter(|p| p.0.is_finite())
+        .collect();
+    let ah_mean = crate::merge::merge(&ah);
+    let _ = writeln!(
+        o,
+        "Ours: A(H_fmax) averaged over the {} CP points = {} (spread of the points as error) against 0.7: {}.\n",
+        ah.len(),
+        pm(ah_mean),
+        verdict(ah_mean, 0.7, 0.1)
+    );
+
+    // Fig. 10
+    let _ = writeln!(o, "### Fig. 10: C_vxvx(R) at H_Amax\n");
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig10-velocity-correlation",
+        "velocity correlation",
+    );
+    o.push_str(&quote("svcf"));
+    let _ = writeln!(
+        o,
+        "Ours: min over R of C/C(0) = {} at 175.4, {} at 250, {} at 333.3, {} at 400, {} at 666.7; at R = L_x/2: {}, {}, {}, {}, {}.\n",
+        pm(at(data, 175.4, "vx_corr_min")),
+        pm(at(data, 250.0, "vx_corr_min")),
+        pm(at(data, 333.3, "vx_corr_min")),
+        pm(at(data, 400.0, "vx_corr_min")),
+        pm(at(data, 666.7, "vx_corr_min")),
+        pm(at(data, 175.4, "vx_corr_half")),
+        pm(at(data, 250.0, "vx_corr_half")),
+        pm(at(data, 333.3, "vx_corr_half")),
+        pm(at(data, 400.0, "vx_corr_half")),
+        pm(at(data, 666.7, "vx_corr_half")),
+    );
+
+    // Figs. 11, 12
+    let _ = writeln!(o, "### Figs. 11 and 12: displacement fields\n");
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig11-displacement",
+        "displacements 25",
+    );
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig12-displacement",
+        "displacements",
+    );
+    let _ = writeln!(
+        o,
+        "> *Paper (Sec. III.E)*: at Λ = 25 domains of collective motion in one direction, with feedback between 200 τ and 400 τ; at 175.4 smaller domains and convection; in LFP vortex-like convection at the hole; in GTP disks from the broken layer reach across the periodic boundary.\n\n\
+         Ours: one segment per disk from its position at the start of production (dark: moving right, light: left), over the elapsed time in each title.\n"
+    );
+
+    // Fig. 13
+    let _ = writeln!(o, "### Fig. 13: particle current in CP\n");
+    image(&mut o, figs, md, fig_dir, "fig13-current", "current");
+    let _ = writeln!(
+        o,
+        "> *Paper (Sec. III.F)*: in CP the current in the packed region keeps one sign over short times and fluctuates around zero over long times; the feedback time grows towards Λ_CL.\n\n\
+         Ours: mean j_x over the run = {} (Λ = 25), {} (Λ = 175.4) (band 1 ≤ y < N_h, the default: the paper's region (ii) is only known after the run).\n",
+        pm(at(data, 25.0, "current_x_mean")),
+        pm(at(data, 175.4, "current_x_mean"))
+    );
+
+    // Fig. 14
+    let _ = writeln!(o, "### Fig. 14: surface height pattern and S(k, ω) in CP\n");
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig14-surface-pattern",
+        "surface pattern",
+    );
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig14b-surface-peak",
+        "surface peak",
+    );
+    o.push_str(&quote("sk_peak_omega"));
+    let k = at(data, 188.7, "sk_omega_peak_k");
+    let w = at(data, 188.7, "sk_omega_peak_omega");
+    let _ = writeln!(
+        o,
+        "Ours at Λ = 188.7: peak at k = {} (paper 2π/(L_x/2) = 0.0628: {}), ω = {} (paper 0.0065: {}); the frequency resolution is 2π/T of the stored record. Roughness (rms of h − <h>_x): {} at 25, {} at 188.7.\n",
+        sig(k.mean, 3),
+        verdict(k, std::f64::consts::TAU / 100.0, 0.1),
+        sig(w.mean, 3),
+        verdict(w, 0.0065, 0.25),
+        pm(at(data, 25.0, "surface_height_rms")),
+        pm(at(data, 188.7, "surface_height_rms"))
+    );
+
+    // Fig. 15
+    let _ = writeln!(o, "### Fig. 15: fluidized holes (N_w = 200)\n");
+    image(&mut o, figs, md, fig_dir, "fig15-hole-pattern", "holes");
+    let _ = writeln!(
+        o,
+        "> *Paper (Sec. III.H, IV.B, IV.C)*: near Λ_CL (188.7 < Λ < 204.1) holes live shorter than the run; for 204.1 < Λ < 357.1 they persist; in GTP the holes are destabilised by fast small clusters and the longest hole lifetime drops sharply.\n"
+    );
+    let hl: Vec<String> = data
+        .groups
+        .iter()
+        .filter(|g| g.get("hole_lifetime_max").mean.is_finite())
+        .map(|g| format!("{:.0} τ ({:.1})", g.get("hole_lifetime_max").mean, g.lambda))
+        .collect();
+    let _ = writeln!(
+        o,
+        "Ours, longest completed hole lifetime per Λ: {}.\n",
+        if hl.is_empty() {
+            "n/a".into()
+        } else {
+            hl.join(", ")
+        }
+    );
+
+    // All points.
+    let _ = writeln!(o, "## Every point\n");
+    let _ = writeln!(
+        o,
+        "| Λ | replicas | collisions per particle | sim time (τ) | wall (s) | collisions/s | collision rate (1/τ) | floor hits (1/τ) | energy ledger error |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for g in &data.groups {
+        let s = |k: &str| g.get(k).mean;
+        let _ = writeln!(
+            o,
+            "| {:.1} | {} | {:.0} | {:.0} | {:.0} | {:.3e} | {} | {} | {:.1e} |",
+            g.lambda,
+            g.runs.len(),
+            s("collisions_per_particle"),
+            s("sim_time"),
+            s("wall_seconds"),
+            s("collisions_per_second"),
+            pm(g.get("collision_rate")),
+            pm(g.get("floor_hit_rate")),
+            s("energy_ledger_error")
+        );
+    }
+    o.push('\n');
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_links() {
+        assert_eq!(
+            relative(Path::new("docs"), Path::new("docs/figures/a.png")),
+            PathBuf::from("figures/a.png")
+        );
+        assert_eq!(
+            relative(Path::new("runs/x"), Path::new("docs/f/a.png")),
+            PathBuf::from("../../docs/f/a.png")
+        );
+    }
+
+    #[test]
+    fn numbers_with_errors() {
+        assert_eq!(num_err(0.48123, 0.0123), "0.481 ± 0.012");
+        assert_eq!(num_err(19.04, 0.5), "19.04 ± 0.50");
+        assert_eq!(num_err(f64::NAN, 1.0), "n/a");
+    }
+}

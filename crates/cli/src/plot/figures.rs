@@ -1,0 +1,322 @@
+//! The paper's figures built from a sweep: scalars against Lambda (Figs. 1,
+//! 3, 5, 7, 8, 9) here, figures of single runs' tables in `runs_figs`.
+//! Each figure is returned with its name; a figure whose data are missing
+//! (a Lambda not in the sweep, a measurement not switched on) is left out.
+
+use super::xy::{Kind, Series, XyPanel};
+use super::{Figure, Panel};
+use crate::paper;
+use crate::phases::{Phase, Phases};
+use crate::points_data::SweepData;
+
+pub use super::runs_figs::run_figures;
+
+/// Lambda axis label.
+pub const LAMBDA: &str = "Λ = kT_w/(m g d)";
+
+/// (Lambda, mean, error) of a merged scalar over the sweep.
+pub fn column(data: &SweepData, key: &str) -> Vec<(f64, f64, f64)> {
+    data.groups
+        .iter()
+        .map(|g| {
+            let m = g.get(key);
+            (g.lambda, m.mean, m.error)
+        })
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect()
+}
+
+fn vline(x: f64, y: (f64, f64), label: &str) -> Series {
+    Series::xy(label, Kind::Reference, 7, &[(x, y.0), (x, y.1)])
+}
+
+fn hline(y: f64, x: (f64, f64), label: &str) -> Series {
+    Series::xy(label, Kind::Reference, 7, &[(x.0, y), (x.1, y)])
+}
+
+fn x_span(data: &SweepData) -> (f64, f64) {
+    let xs: Vec<f64> = data
+        .groups
+        .iter()
+        .map(|g| g.lambda)
+        .filter(|x| x.is_finite())
+        .collect();
+    let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if lo.is_finite() {
+        let pad = 0.04 * (hi - lo).max(1.0);
+        (lo - pad, hi + pad)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+fn xy(title: &str, y_label: &str, series: Vec<Series>) -> XyPanel {
+    XyPanel {
+        title: title.into(),
+        x_label: LAMBDA.into(),
+        y_label: y_label.into(),
+        series,
+        ..XyPanel::default()
+    }
+}
+
+fn figure(name: &str, panels: Vec<XyPanel>, columns: usize) -> Figure {
+    Figure {
+        name: name.into(),
+        panels: panels.into_iter().map(Panel::Xy).collect(),
+        columns,
+        panel_size: (1000, 720),
+    }
+}
+
+/// Least-squares line y = a + b x.
+pub fn line_fit(p: &[(f64, f64)]) -> Option<(f64, f64)> {
+    if p.len() < 2 {
+        return None;
+    }
+    let n = p.len() as f64;
+    let mx = p.iter().map(|q| q.0).sum::<f64>() / n;
+    let my = p.iter().map(|q| q.1).sum::<f64>() / n;
+    let sxx: f64 = p.iter().map(|q| (q.0 - mx).powi(2)).sum();
+    let sxy: f64 = p.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
+    if sxx == 0.0 {
+        return None;
+    }
+    let b = sxy / sxx;
+    Some((my - b * mx, b))
+}
+
+/// Exponential fits rate = exp(a + b Lambda) of the collision rate over the
+/// points of `phase`: (a, b, Lambda range).
+pub fn rate_fit(data: &SweepData, phases: &Phases, phase: Phase) -> Option<(f64, f64, f64, f64)> {
+    let p: Vec<(f64, f64)> = data
+        .groups
+        .iter()
+        .zip(&phases.phase)
+        .filter(|(_, ph)| **ph == phase)
+        .map(|(g, _)| (g.lambda, g.get("collision_rate").mean))
+        .filter(|p| p.1 > 0.0)
+        .map(|(x, y)| (x, y.ln()))
+        .collect();
+    let (a, b) = line_fit(&p)?;
+    let lo = p.iter().map(|q| q.0).fold(f64::INFINITY, f64::min);
+    let hi = p.iter().map(|q| q.0).fold(f64::NEG_INFINITY, f64::max);
+    Some((a, b, lo, hi))
+}
+
+/// Every sweep-level figure.
+pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
+    let span = x_span(data);
+    let cl = paper::LAMBDA_CL;
+    let lg = paper::LAMBDA_LG;
+    let mut out = Vec::new();
+
+    // Fig. 1: A_max and mu.
+    let a = column(data, "a_max");
+    let mu = column(data, "mu");
+    if !a.is_empty() {
+        let mut pa = xy(
+            "Fig. 1: maximum packing fraction",
+            "A_max",
+            vec![
+                Series::new("A_max (ours)", Kind::LinePoints, 0, a),
+                vline(cl, (0.0, 1.0), "paper Λ_CL = 188.7, Λ_LG = 357.1"),
+                vline(lg, (0.0, 1.0), ""),
+                Series::xy("paper A(357.1) ≈ 0.48", Kind::Points, 1, &[(lg, 0.48)]),
+            ],
+        );
+        pa.y_range = Some((0.0, 1.0));
+        let top = mu.iter().map(|p| p.1).fold(0.0, f64::max) * 1.1;
+        let mut pm = xy(
+            "Fig. 1: excitation ratio μ = K/U",
+            "μ",
+            vec![
+                Series::new("μ (ours)", Kind::LinePoints, 2, mu),
+                vline(cl, (0.0, top), "paper Λ_CL, Λ_LG"),
+                vline(lg, (0.0, top), ""),
+            ],
+        );
+        pm.y_range = Some((0.0, top.max(0.1)));
+        pm.legend_low = true;
+        out.push(figure("fig01-amax-mu", vec![pa, pm], 2));
+    }
+
+    // Fig. 3: collision rate, log-linear, with exponential fits.
+    let rate = column(data, "collision_rate");
+    if !rate.is_empty() {
+        let mut s = vec![Series::new("C_total/T_total (ours)", Kind::Points, 0, rate)];
+        for (ph, col) in [(Phase::Lfp, 1), (Phase::Gtp, 2)] {
+            if let Some((a, b, lo, hi)) = rate_fit(data, phases, ph) {
+                let pts: Vec<(f64, f64)> = (0..=40)
+                    .map(|i| lo + (hi - lo) * i as f64 / 40.0)
+                    .map(|x| (x, (a + b * x).exp()))
+                    .collect();
+                s.push(Series::xy(
+                    format!("{} fit: exp({:.3e} Λ)", ph.name(), b),
+                    Kind::Line,
+                    col,
+                    &pts,
+                ));
+            }
+        }
+        let mut p = xy(
+            "Fig. 3: collision rate",
+            "collisions per τ (whole system)",
+            s,
+        );
+        p.y_log = true;
+        out.push(figure("fig03-collision-rate", vec![p], 1));
+    }
+
+    // Fig. 5: f(H_fmax) with lines at 3 and 6.
+    let f = column(data, "flatness_max");
+    if !f.is_empty() {
+        let mut p = xy(
+            "Fig. 5: flatness f(H_fmax)",
+            "f(H_fmax) = <v_x⁴>/<v_x²>²",
+            vec![
+                Series::new("f(H_fmax) (ours)", Kind::LinePoints, 0, f),
+                hline(3.0, span, "Gaussian f = 3, exponential f = 6"),
+                hline(6.0, span, ""),
+                Series::xy("paper f(250) ≈ 19.0", Kind::Points, 1, &[(250.0, 19.0)]),
+            ],
+        );
+        p.x_range = Some(span);
+        out.push(figure("fig05-flatness", vec![p], 1));
+    }
+
+    // Fig. 7: weight p of the stretched component.
+    let p_fixed = column(data, "fit_fixed_p");
+    if !p_fixed.is_empty() {
+        let mut p = xy(
+            "Fig. 7: weight p of the stretched exponential",
+            "p",
+            vec![
+                Series::new(
+                    "p, x0/σ_G = 1.7 and β = 0.85 held (ours)",
+                    Kind::LinePoints,
+                    0,
+                    p_fixed,
+                ),
+                Series::new(
+                    "p, all four free (ours)",
+                    Kind::Points,
+                    2,
+                    column(data, "fit_p"),
+                ),
+                Series::xy(
+                    "paper: 0.25 (250), 0.49 (476.2)",
+                    Kind::Points,
+                    1,
+                    &[(250.0, 0.25), (476.2, 0.49)],
+                ),
+                hline(0.5, span, "paper plateau p ≈ 0.5"),
+            ],
+        );
+        p.y_range = Some((0.0, 1.0));
+        p.x_range = Some(span);
+        p.legend_left = true;
+        out.push(figure("fig07-weight-p", vec![p], 1));
+    }
+
+    // Fig. 8: H_fmax and H_Amax.
+    let hf = column(data, "h_fmax");
+    if !hf.is_empty() {
+        let mut p = xy(
+            "Fig. 8: heights of the maxima",
+            "height (d)",
+            vec![
+                Series::new("H_Amax", Kind::LinePoints, 0, column(data, "h_amax")),
+                Series::new("H_fmax", Kind::LinePoints, 1, hf),
+                vline(cl, (0.0, 30.0), "paper Λ_CL"),
+            ],
+        );
+        p.legend_low = true;
+        out.push(figure("fig08-heights", vec![p], 1));
+    }
+
+    // Fig. 9: A_max and A(H_fmax) in CP.
+    let cp: Vec<usize> = phases
+        .phase
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| **p == Phase::Cp)
+        .map(|(i, _)| i)
+        .collect();
+    if !cp.is_empty() {
+        let pick = |key: &str| -> Vec<(f64, f64, f64)> {
+            cp.iter()
+                .map(|&i| {
+                    let g = &data.groups[i];
+                    let m = g.get(key);
+                    (g.lambda, m.mean, m.error)
+                })
+                .filter(|p| p.1.is_finite())
+                .collect()
+        };
+        let xs: Vec<f64> = cp.iter().map(|&i| data.groups[i].lambda).collect();
+        let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut p = xy(
+            "Fig. 9: packing fractions in CP",
+            "packing fraction",
+            vec![
+                Series::new("A_max", Kind::LinePoints, 0, pick("a_max")),
+                Series::new(
+                    "A(H_fmax)",
+                    Kind::LinePoints,
+                    1,
+                    pick("packing_fraction_at_h_fmax"),
+                ),
+                hline(0.7, (lo, hi), "paper: A(H_fmax) ≈ 0.7 (Alder point)"),
+            ],
+        );
+        p.y_range = Some((0.5, 1.0));
+        p.legend_low = true;
+        out.push(figure("fig09-cp-packing", vec![p], 1));
+    }
+
+    // Fig. 14 companion: the S(k, omega) peak frequency and the surface
+    // roughness in CP (critical slowing down, large fluctuations).
+    let om = column(data, "sk_omega_peak_omega");
+    if !om.is_empty() {
+        let mut p1 = xy(
+            "S(k, ω) peak frequency (CP)",
+            "ω_max (1/τ)",
+            vec![
+                Series::new("ω_max (ours)", Kind::LinePoints, 0, om),
+                Series::xy(
+                    "paper ω ≈ 0.0065 at 188.6",
+                    Kind::Points,
+                    1,
+                    &[(188.6, 0.0065)],
+                ),
+            ],
+        );
+        p1.legend_left = true;
+        let p2 = xy(
+            "surface roughness (CP)",
+            "rms of h − <h>_x (d)",
+            vec![Series::new(
+                "ours",
+                Kind::LinePoints,
+                2,
+                column(data, "surface_height_rms"),
+            )],
+        );
+        out.push(figure("fig14b-surface-peak", vec![p1, p2], 2));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::line_fit;
+
+    #[test]
+    fn lines_fit_exactly() {
+        let (a, b) = line_fit(&[(0.0, 1.0), (1.0, 3.0), (2.0, 5.0)]).unwrap();
+        assert!((a - 1.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12);
+    }
+}

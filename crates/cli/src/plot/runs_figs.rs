@@ -1,0 +1,505 @@
+//! Figures drawn from single runs' tables (the first replica at each
+//! Lambda the paper shows): v_x PDFs (Figs. 4, 6), C_vxvx(R) (Fig. 10),
+//! the current (Fig. 13), the surface and hole patterns (Figs. 14, 15),
+//! snapshots (Fig. 2) and displacement fields (Figs. 11, 12).
+
+use std::path::Path;
+
+use edisks_observables::TwoComponent;
+
+use super::xy::{Kind, Series, XyPanel};
+use super::{ArrowPanel, DiskPanel, Figure, HeatPanel, Panel};
+use crate::points_data::{Group, SweepData};
+use crate::table::Table;
+
+fn table(g: &Group, name: &str) -> Option<Table> {
+    Table::read_opt(&g.first().dir.join(name))
+}
+
+fn lam(l: f64) -> String {
+    format!("Λ = {l:.1}")
+}
+
+fn fig(name: &str, panels: Vec<Panel>, columns: usize, size: (u32, u32)) -> Figure {
+    Figure {
+        name: name.into(),
+        panels,
+        columns,
+        panel_size: size,
+    }
+}
+
+/// Every figure of single runs that has its data.
+pub fn run_figures(data: &SweepData) -> Vec<Figure> {
+    let mut out = Vec::new();
+    out.extend(fig04(data));
+    out.extend(fig06(data));
+    out.extend(fig10(data));
+    out.extend(fig13(data));
+    out.extend(fig14(data));
+    out.extend(fig15(data));
+    out.extend(fig02(data));
+    out.extend(fig11_12(data));
+    out
+}
+
+/// (v, pdf) of a PDF table with pdf > 0.
+fn pdf_points(t: &Table) -> Vec<(f64, f64, f64)> {
+    let (Some(v), Some(p)) = (t.col("v"), t.col("pdf")) else {
+        return Vec::new();
+    };
+    let e = t.col("pdf_err").unwrap_or_else(|| vec![f64::NAN; v.len()]);
+    v.iter()
+        .zip(&p)
+        .zip(&e)
+        .filter(|((_, p), _)| **p > 0.0)
+        .map(|((v, p), e)| (*v, *p, *e))
+        .collect()
+}
+
+fn fig04(data: &SweepData) -> Option<Figure> {
+    let mut s = Vec::new();
+    for (i, l) in [181.8, 250.0, 666.7].into_iter().enumerate() {
+        let Some(t) = data.at_lambda(l).and_then(|g| table(g, "vx_pdf_hamax.csv")) else {
+            continue;
+        };
+        let pts: Vec<(f64, f64)> = pdf_points(&t).iter().map(|p| (p.0, p.1)).collect();
+        s.push(Series::xy(lam(l), Kind::Line, i, &pts));
+    }
+    if s.is_empty() {
+        return None;
+    }
+    let p = XyPanel {
+        title: "Fig. 4: v_x PDF at H_Amax".into(),
+        x_label: "v_x (√(kT_w/m))".into(),
+        y_label: "PDF".into(),
+        y_log: true,
+        x_range: Some((-1.0, 1.0)),
+        series: s,
+        ..XyPanel::default()
+    };
+    Some(fig("fig04-vx-pdf", vec![Panel::Xy(p)], 1, (1000, 720)))
+}
+
+/// sigma = sqrt(<v^2>) of a binned PDF.
+fn pdf_sigma(v: &[f64], p: &[f64]) -> f64 {
+    let (mut m0, mut m2) = (0.0, 0.0);
+    for (v, p) in v.iter().zip(p) {
+        if p.is_finite() {
+            m0 += p;
+            m2 += p * v * v;
+        }
+    }
+    (m2 / m0).sqrt()
+}
+
+fn fig06(data: &SweepData) -> Option<Figure> {
+    let mut panels = Vec::new();
+    for (l, paper_p) in [(250.0, 0.25), (476.2, 0.49)] {
+        let Some(g) = data.at_lambda(l) else { continue };
+        let Some(t) = table(g, "vx_pdf_fit.csv") else {
+            continue;
+        };
+        let (Some(v), Some(pdf), Some(fit), Some(fixed)) =
+            (t.col("v"), t.col("pdf"), t.col("fit"), t.col("fixed_fit"))
+        else {
+            continue;
+        };
+        // The paper scales by the standard deviation sigma of the PDF.
+        let sigma = pdf_sigma(&v, &pdf);
+        let scaled = |ys: &[f64]| -> Vec<(f64, f64)> {
+            v.iter()
+                .zip(ys)
+                .filter(|(_, y)| **y > 0.0)
+                .map(|(v, y)| (v / sigma, y * sigma))
+                .collect()
+        };
+        let paper = TwoComponent {
+            sigma_g: 0.048,
+            x0_over_sigma_g: 1.7,
+            beta: 0.85,
+            p: paper_p,
+        };
+        // The paper's curve in the paper's own scaling: its sigma.
+        let ps = paper_sigma(&paper);
+        let paper_curve: Vec<(f64, f64)> = (0..=400)
+            .map(|i| -6.0 + 12.0 * i as f64 / 400.0)
+            .map(|x| (x, paper.density(x * ps) * ps))
+            .collect();
+        let fp = g.get("fit_fixed_p").mean;
+        let p = XyPanel {
+            title: format!("Fig. 6: {}, PDF at H_Amax and fits", lam(l)),
+            x_label: "v_x / σ".into(),
+            y_label: "σ · PDF".into(),
+            y_log: true,
+            x_range: Some((-6.0, 6.0)),
+            y_range: Some((1e-5, 10.0)),
+            series: vec![
+                Series::xy("ours", Kind::Points, 0, &scaled(&pdf)),
+                Series::xy("fit, all free", Kind::Line, 2, &scaled(&fit)),
+                Series::xy(
+                    format!("fit, p = {fp:.3} (x0/σ_G = 1.7, β = 0.85)"),
+                    Kind::Line,
+                    1,
+                    &scaled(&fixed),
+                ),
+                Series::xy(
+                    format!("paper's fit (p = {paper_p})"),
+                    Kind::Reference,
+                    7,
+                    &paper_curve,
+                ),
+            ],
+            ..XyPanel::default()
+        };
+        panels.push(Panel::Xy(p));
+    }
+    (!panels.is_empty()).then(|| fig("fig06-pdf-fits", panels, 2, (1000, 720)))
+}
+
+/// sigma of the two-component law: sqrt of its second moment.
+fn paper_sigma(t: &TwoComponent) -> f64 {
+    let (mut m0, mut m2) = (0.0, 0.0);
+    let h = 1e-4;
+    for i in -40000..=40000 {
+        let x = i as f64 * h;
+        let d = t.density(x);
+        m0 += d * h;
+        m2 += d * x * x * h;
+    }
+    (m2 / m0).sqrt()
+}
+
+fn fig10(data: &SweepData) -> Option<Figure> {
+    let mut s = Vec::new();
+    for (i, l) in [175.4, 200.0, 250.0, 333.3, 400.0, 666.7]
+        .into_iter()
+        .enumerate()
+    {
+        let Some(t) = data
+            .at_lambda(l)
+            .and_then(|g| table(g, "vx_correlation.csv"))
+        else {
+            continue;
+        };
+        let (Some(r), Some(c)) = (t.col("R"), t.col("C_normalised")) else {
+            continue;
+        };
+        let pts: Vec<(f64, f64)> = r.into_iter().zip(c).skip(1).collect();
+        s.push(Series::xy(lam(l), Kind::Line, i, &pts));
+    }
+    if s.is_empty() {
+        return None;
+    }
+    let half = data.width() / 2.0;
+    s.push(Series::xy(
+        "",
+        Kind::Reference,
+        7,
+        &[(0.0, 0.0), (half, 0.0)],
+    ));
+    let p = XyPanel {
+        title: "Fig. 10: C_vxvx(R) at H_Amax".into(),
+        x_label: "R (d)".into(),
+        y_label: "C_vxvx(R) / C_vxvx(0)".into(),
+        series: s,
+        ..XyPanel::default()
+    };
+    Some(fig(
+        "fig10-velocity-correlation",
+        vec![Panel::Xy(p)],
+        1,
+        (1000, 720),
+    ))
+}
+
+/// The current averaged over windows of Delta t = N / collision rate.
+fn windowed(t: &Table, dt: f64) -> Vec<(f64, f64)> {
+    let (Some(time), Some(jx), Some(n)) = (t.col("time"), t.col("j_x"), t.col("n_in_band")) else {
+        return Vec::new();
+    };
+    let Some(&t0) = time.first() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let (mut sum, mut cnt, mut w) = (0.0, 0.0, 0usize);
+    for i in 0..time.len() {
+        let k = ((time[i] - t0) / dt) as usize;
+        if k != w {
+            if cnt > 0.0 {
+                out.push(((w as f64 + 0.5) * dt, sum / cnt));
+            }
+            (sum, cnt, w) = (0.0, 0.0, k);
+        }
+        if jx[i].is_finite() && n[i] > 0.0 {
+            sum += jx[i] * n[i];
+            cnt += n[i];
+        }
+    }
+    out
+}
+
+fn fig13(data: &SweepData) -> Option<Figure> {
+    let mut panels = Vec::new();
+    for l in [25.0, 175.4] {
+        let Some(g) = data.at_lambda(l) else { continue };
+        let Some(t) = table(g, "current.csv") else {
+            continue;
+        };
+        let n = g.first().summary["n"].as_f64().unwrap_or(f64::NAN);
+        let rate = g.get("collision_rate").mean;
+        let dt = (n / rate).max(1e-9);
+        let pts = windowed(&t, dt);
+        if pts.is_empty() {
+            continue;
+        }
+        let end = pts.last().map_or(0.0, |p| p.0);
+        let p = XyPanel {
+            title: format!(
+                "Fig. 13: {}, current in the band 1 ≤ y < N_h (Δt = {dt:.2} τ)",
+                lam(l)
+            ),
+            x_label: "t (τ)".into(),
+            y_label: "j_x (√(kT_w/m))".into(),
+            series: vec![
+                Series::xy("", Kind::Line, 0, &pts),
+                Series::xy("", Kind::Reference, 7, &[(0.0, 0.0), (end, 0.0)]),
+            ],
+            ..XyPanel::default()
+        };
+        panels.push(Panel::Xy(p));
+    }
+    (!panels.is_empty()).then(|| fig("fig13-current", panels, 1, (1400, 520)))
+}
+
+/// A long table (time, x, value) as a grid: rows of equal time, columns by
+/// x, coarsened in time to at most `max_rows` rows (row means), first
+/// `t_span` of time only.
+fn grid(t: &Table, value: &str, width: f64, t_span: f64, max_rows: usize) -> Option<HeatPanel> {
+    let (time, x, v) = (t.col("time")?, t.col("x")?, t.col(value)?);
+    let t0 = *time.first()?;
+    let mut times: Vec<f64> = Vec::new();
+    for &tt in &time {
+        if times.last() != Some(&tt) {
+            times.push(tt);
+        }
+    }
+    let nx = time.iter().take_while(|&&tt| tt == t0).count();
+    if nx == 0 {
+        return None;
+    }
+    let rows = times.iter().take_while(|&&tt| tt - t0 <= t_span).count();
+    let merge = rows.div_ceil(max_rows).max(1);
+    let ny = rows.div_ceil(merge);
+    let mut sum = vec![0.0; nx * ny];
+    let mut cnt = vec![0.0; nx * ny];
+    let dx = width / nx as f64;
+    for i in 0..(rows * nx).min(time.len()) {
+        let row = i / nx / merge;
+        let col = ((x[i] / dx).floor() as usize).min(nx - 1);
+        if v[i].is_finite() {
+            sum[row * nx + col] += v[i];
+            cnt[row * nx + col] += 1.0;
+        }
+    }
+    let values: Vec<f64> = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, c)| if *c > 0.0 { s / c } else { f64::NAN })
+        .collect();
+    let t_end = times[rows.min(times.len()) - 1] - t0;
+    Some(HeatPanel {
+        x: (0.0, width),
+        y: (0.0, t_end.max(1e-9)),
+        nx,
+        ny,
+        values,
+        x_label: "x (d)".into(),
+        y_label: "t (τ)".into(),
+        ..HeatPanel::default()
+    })
+}
+
+fn fig14(data: &SweepData) -> Option<Figure> {
+    let mut panels = Vec::new();
+    for l in [25.0, 100.0, 188.7] {
+        let Some(g) = data.at_lambda(l) else { continue };
+        let Some(t) = table(g, "surface_pattern.csv") else {
+            continue;
+        };
+        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 500) else {
+            continue;
+        };
+        // Colour range: the central 96 % of the heights shown.
+        let mut vs: Vec<f64> = p.values.iter().copied().filter(|v| v.is_finite()).collect();
+        vs.sort_by(f64::total_cmp);
+        if vs.is_empty() {
+            continue;
+        }
+        let (a, b) = (vs[vs.len() / 50], vs[vs.len() - 1 - vs.len() / 50]);
+        p.range = (a, b);
+        p.title = format!(
+            "Fig. 14: {}, surface height h(x, t): {a:.1} d (dark) to {b:.1} d (bright)",
+            lam(l)
+        );
+        panels.push(Panel::Heat(p));
+    }
+    (!panels.is_empty()).then(|| fig("fig14-surface-pattern", panels, 3, (900, 900)))
+}
+
+/// The hole patterns of `lambdas` (Figs. 15 and 17).
+pub fn hole_figure(data: &SweepData, name: &str, fig_no: u32, lambdas: &[f64]) -> Option<Figure> {
+    let mut panels = Vec::new();
+    for &l in lambdas {
+        let Some(g) = data.at_lambda(l) else { continue };
+        let Some(t) = table(g, "holes_pattern.csv") else {
+            continue;
+        };
+        let Some(mut p) = grid(&t, "hole", data.width(), 10240.0, 640) else {
+            continue;
+        };
+        p.binary = true;
+        p.range = (0.0, 1.0);
+        p.title = format!("Fig. {fig_no}: {}, fluidized holes (black)", lam(l));
+        panels.push(Panel::Heat(p));
+    }
+    let n = panels.len();
+    (n > 0).then(|| fig(name, panels, n.min(3), (800, 900)))
+}
+
+fn fig15(data: &SweepData) -> Option<Figure> {
+    hole_figure(data, "fig15-hole-pattern", 15, &[200.0, 250.0, 454.5])
+}
+
+/// Positions (x wrapped) of a displacement table at its end, and at its
+/// start.
+fn positions(t: &Table, width: f64, at_end: bool) -> Vec<(f64, f64)> {
+    let (Some(x0), Some(y0), Some(dx), Some(dy)) =
+        (t.col("x0"), t.col("y0"), t.col("dx"), t.col("dy"))
+    else {
+        return Vec::new();
+    };
+    (0..x0.len())
+        .map(|i| {
+            if at_end {
+                ((x0[i] + dx[i]).rem_euclid(width), y0[i] + dy[i])
+            } else {
+                (x0[i], y0[i])
+            }
+        })
+        .collect()
+}
+
+fn fig02(data: &SweepData) -> Vec<Figure> {
+    let mut out = Vec::new();
+    for (tag, l) in [("a", 181.8), ("b", 250.0), ("c", 666.7)] {
+        let Some(g) = data.at_lambda(l) else { continue };
+        let dir = &g.first().dir;
+        let mut panels = Vec::new();
+        let first = Table::read_opt(&dir.join("displacement_t100.csv"));
+        if let Some(t) = &first {
+            panels.push((0.0, positions(t, data.width(), false)));
+            panels.push((100.0, positions(t, data.width(), true)));
+        }
+        if let Some(t) = Table::read_opt(&dir.join("displacement_t200.csv")) {
+            panels.push((200.0, positions(&t, data.width(), true)));
+        }
+        if panels.is_empty() {
+            // Only the final snapshot.
+            if let Some(p) = read_xyz(&dir.join("final.xyz")) {
+                panels.push((f64::NAN, p));
+            }
+        }
+        if panels.is_empty() {
+            continue;
+        }
+        let ps = panels
+            .into_iter()
+            .enumerate()
+            .map(|(i, (t, c))| {
+                Panel::Disks(DiskPanel {
+                    title: if t.is_finite() {
+                        format!("Fig. 2 {tag}{}: {}, t = t0 + {t:.0} τ", i + 1, lam(l))
+                    } else {
+                        format!("Fig. 2 {tag}: {}, final state", lam(l))
+                    },
+                    shade: Vec::new(),
+                    centres: c,
+                    width: data.width(),
+                    y0: 0.0,
+                })
+            })
+            .collect();
+        out.push(fig(&format!("fig02{tag}-snapshots"), ps, 1, (1400, 420)));
+    }
+    out
+}
+
+/// Centres from an extended XYZ file (columns: species x y z ...).
+fn read_xyz(path: &Path) -> Option<Vec<(f64, f64)>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut lines = text.lines();
+    let n: usize = lines.next()?.trim().parse().ok()?;
+    lines.next()?;
+    Some(
+        lines
+            .take(n)
+            .filter_map(|l| {
+                let f: Vec<&str> = l.split_whitespace().collect();
+                Some((f.get(1)?.parse().ok()?, f.get(2)?.parse().ok()?))
+            })
+            .collect(),
+    )
+}
+
+fn arrows(t: &Table) -> Vec<(f64, f64, f64, f64)> {
+    let (Some(x0), Some(y0), Some(dx), Some(dy)) =
+        (t.col("x0"), t.col("y0"), t.col("dx"), t.col("dy"))
+    else {
+        return Vec::new();
+    };
+    (0..x0.len())
+        .map(|i| (x0[i], y0[i], dx[i], dy[i]))
+        .collect()
+}
+
+fn arrow_panel(data: &SweepData, l: f64, t: f64, fig_no: &str) -> Option<Panel> {
+    let g = data.at_lambda(l)?;
+    let tab = Table::read_opt(&g.first().dir.join(format!("displacement_t{t:.0}.csv")))?;
+    let a = arrows(&tab);
+    if a.is_empty() {
+        return None;
+    }
+    Some(Panel::Arrows(ArrowPanel {
+        title: format!(
+            "Fig. {fig_no}: {}, displacements over {t:.0} τ (dark: rightward)",
+            lam(l)
+        ),
+        arrows: a,
+        width: data.width(),
+        y: (0.0, 40.0),
+    }))
+}
+
+fn fig11_12(data: &SweepData) -> Vec<Figure> {
+    let mut out = Vec::new();
+    let p11: Vec<Panel> = [100.0, 200.0, 300.0, 400.0]
+        .into_iter()
+        .filter_map(|t| arrow_panel(data, 25.0, t, "11"))
+        .collect();
+    if !p11.is_empty() {
+        out.push(fig("fig11-displacement", p11, 1, (1400, 440)));
+    }
+    let p12: Vec<Panel> = [
+        (175.4, 150.0, "12a"),
+        (250.0, 50.0, "12b"),
+        (400.0, 50.0, "12c"),
+    ]
+    .into_iter()
+    .filter_map(|(l, t, n)| arrow_panel(data, l, t, n))
+    .collect();
+    if !p12.is_empty() {
+        out.push(fig("fig12-displacement", p12, 1, (1400, 440)));
+    }
+    out
+}

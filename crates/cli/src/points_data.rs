@@ -1,0 +1,258 @@
+//! A sweep folder read back: the manifest, every finished point's summary
+//! flattened to scalars (with errors), a few scalars derived from the
+//! points' tables, and the replicas of each value merged.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use serde_json::Value;
+
+use crate::error::input;
+use crate::manifest::{Entry, Manifest};
+use crate::merge::{Merged, merge};
+use crate::sweep_plan::same;
+use crate::table::Table;
+
+/// One finished run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// Its manifest entry.
+    pub entry: Entry,
+    /// Its folder.
+    pub dir: PathBuf,
+    /// summary.json.
+    pub summary: Value,
+    /// Every scalar: name -> (value, error); error NaN if unknown.
+    pub scalars: BTreeMap<String, (f64, f64)>,
+}
+
+/// The runs of one parameter value.
+#[derive(Clone, Debug)]
+pub struct Group {
+    /// The parameter's value.
+    pub value: f64,
+    /// Lambda = 1/g of these runs (NaN without gravity).
+    pub lambda: f64,
+    /// Finished replicas.
+    pub runs: Vec<Run>,
+    /// Replicas merged, by scalar name.
+    pub merged: BTreeMap<String, Merged>,
+}
+
+impl Group {
+    /// A merged scalar (NaN if absent).
+    pub fn get(&self, key: &str) -> Merged {
+        self.merged.get(key).copied().unwrap_or(Merged {
+            mean: f64::NAN,
+            error: f64::NAN,
+            count: 0,
+        })
+    }
+
+    /// The first replica (figures of one run draw this one).
+    pub fn first(&self) -> &Run {
+        &self.runs[0]
+    }
+}
+
+/// A whole sweep folder.
+#[derive(Clone, Debug)]
+pub struct SweepData {
+    /// The folder.
+    pub dir: PathBuf,
+    /// manifest.json.
+    pub manifest: Manifest,
+    /// Values with at least one finished run, by increasing x.
+    pub groups: Vec<Group>,
+    /// Points not finished (yet).
+    pub unfinished: usize,
+}
+
+impl SweepData {
+    /// The group whose Lambda is `lambda` (to 0.05 %), if it finished.
+    pub fn at_lambda(&self, lambda: f64) -> Option<&Group> {
+        self.groups
+            .iter()
+            .find(|g| (g.lambda - lambda).abs() <= 5e-4 * lambda.abs())
+    }
+
+    /// L_x.
+    pub fn width(&self) -> f64 {
+        self.manifest.width
+    }
+}
+
+/// Top-level summary keys that are not measurements.
+const NOT_SCALARS: [&str; 2] = ["seed", "complete"];
+
+/// Reads the sweep in `dir`.
+pub fn load(dir: &Path) -> Result<SweepData> {
+    let manifest = Manifest::read(dir)?.ok_or_else(|| {
+        input(format!(
+            "{}: no manifest.json: not a sweep folder (make one with `edisks sweep`)",
+            dir.display()
+        ))
+    })?;
+    let mut groups: Vec<Group> = Vec::new();
+    let mut unfinished = 0;
+    for e in &manifest.points {
+        let folder = Manifest::point_dir(dir, e);
+        let Some(summary) = std::fs::read(folder.join("summary.json"))
+            .ok()
+            .and_then(|b| serde_json::from_slice::<Value>(&b).ok())
+            .filter(|s| s["complete"] == true)
+        else {
+            unfinished += 1;
+            continue;
+        };
+        let mut scalars = flatten(&summary);
+        derived(&folder, manifest.width, &mut scalars);
+        let lambda = lambda_of(&summary);
+        scalars.insert("lambda".into(), (lambda, f64::NAN));
+        let run = Run {
+            entry: e.clone(),
+            dir: folder,
+            summary,
+            scalars,
+        };
+        match groups.iter_mut().find(|g| same(g.value, e.point.value)) {
+            Some(g) => g.runs.push(run),
+            None => groups.push(Group {
+                value: e.point.value,
+                lambda,
+                runs: vec![run],
+                merged: BTreeMap::new(),
+            }),
+        }
+    }
+    for g in &mut groups {
+        g.runs.sort_by_key(|r| r.entry.point.replica);
+        let mut keys: Vec<String> = g
+            .runs
+            .iter()
+            .flat_map(|r| r.scalars.keys().cloned())
+            .collect();
+        keys.sort();
+        keys.dedup();
+        for k in keys {
+            let xs: Vec<(f64, f64)> = g
+                .runs
+                .iter()
+                .map(|r| r.scalars.get(&k).copied().unwrap_or((f64::NAN, f64::NAN)))
+                .collect();
+            g.merged.insert(k, merge(&xs));
+        }
+    }
+    let x = |g: &Group| {
+        if g.lambda.is_finite() {
+            g.lambda
+        } else {
+            g.value
+        }
+    };
+    groups.sort_by(|a, b| x(a).total_cmp(&x(b)));
+    Ok(SweepData {
+        dir: dir.to_path_buf(),
+        manifest,
+        groups,
+        unfinished,
+    })
+}
+
+/// Lambda = 1/g from the scene as run.
+fn lambda_of(s: &Value) -> f64 {
+    let g = &s["scene"]["gravity"];
+    if let Some(l) = g["lambda"].as_f64() {
+        l
+    } else if let Some(g) = g["g"].as_f64().filter(|g| *g > 0.0) {
+        1.0 / g
+    } else {
+        f64::NAN
+    }
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+/// Every number of summary.json: the top-level keys (errors from
+/// `errors`, or from the estimate of the same name: collision_rate is
+/// counted exactly at the top and estimated with an error from the event
+/// series), then the estimates.
+pub fn flatten(s: &Value) -> BTreeMap<String, (f64, f64)> {
+    let mut out = BTreeMap::new();
+    let est = s["estimates"].as_object();
+    if let Some(top) = s.as_object() {
+        for (k, v) in top {
+            if NOT_SCALARS.contains(&k.as_str()) || !(v.is_number() || v.is_null()) {
+                continue;
+            }
+            if v.is_null() && !s["errors"].as_object().is_some_and(|e| e.contains_key(k)) {
+                continue;
+            }
+            let mut err = num(&s["errors"][k]);
+            if err.is_nan()
+                && let Some(e) = est.and_then(|e| e.get(k))
+            {
+                err = num(&e["error"]);
+            }
+            out.insert(k.clone(), (num(v), err));
+        }
+    }
+    if let Some(est) = est {
+        for (k, e) in est {
+            out.entry(k.clone())
+                .or_insert((num(&e["value"]), num(&e["error"])));
+        }
+    }
+    for (k, v) in [
+        ("wall_seconds_total", &s["total"]["wall_seconds"]),
+        ("production_wall_seconds", &s["production"]["wall_seconds"]),
+    ] {
+        out.insert(k.to_string(), (num(v), f64::NAN));
+    }
+    out
+}
+
+/// Scalars read from a run's tables: C_vxvx at L_x/2 and its minimum
+/// (phase rule), the longest hole lifetime (Sec. IV.C).
+fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
+    if let Some(t) = Table::read_opt(&folder.join("vx_correlation.csv"))
+        && let (Some(r), Some(c), Some(ce), Some(cn)) = (
+            t.col("R"),
+            t.col("C"),
+            t.col("C_err"),
+            t.col("C_normalised"),
+        )
+        && let Some(c0) = c.first().copied().filter(|c0| *c0 > 0.0)
+    {
+        let last = r.len() - 1;
+        out.insert("vx_corr_half".into(), (cn[last], ce[last] / c0));
+        // The minimum over 0 < R <= L_x/2: where, and how deep.
+        if let Some((i, _)) = cn
+            .iter()
+            .enumerate()
+            .skip(1)
+            .filter(|(_, v)| v.is_finite())
+            .min_by(|a, b| a.1.total_cmp(b.1))
+        {
+            out.insert("vx_corr_min".into(), (cn[i], ce[i] / c0));
+            out.insert(
+                "vx_corr_argmin_over_half".into(),
+                (r[i] / (width / 2.0), f64::NAN),
+            );
+        }
+    }
+    if let Some(t) = Table::read_opt(&folder.join("hole_lifetimes.csv"))
+        && let (Some(l), Some(n)) = (t.col("lifetime"), t.col("count"))
+    {
+        let max = l
+            .iter()
+            .zip(&n)
+            .filter(|(_, n)| **n > 0.0)
+            .map(|(l, _)| *l)
+            .fold(f64::NAN, f64::max);
+        out.insert("hole_lifetime_max".into(), (max, f64::NAN));
+    }
+}

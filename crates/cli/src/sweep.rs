@@ -1,0 +1,430 @@
+//! `edisks sweep`: every point of a sweep as its own `edisks run` child
+//! process, J at a time, with the manifest as the record of what is done.
+//!
+//! Child processes rather than threads: a point that fails (or panics, or
+//! runs out of memory) cannot take the others down, each point's folder is
+//! exactly what `edisks run` writes, and a cluster can run commands.txt
+//! instead of this command with the same result. Children run in their own
+//! process groups, so a terminal's Ctrl-C reaches only the sweep, which
+//! passes one SIGINT to each child (each writes its checkpoint and stops).
+//!
+//! Resuming: a point whose summary.json says complete = true is never run
+//! again; one with a checkpoint continues with `edisks run --resume`; any
+//! other starts afresh. After a SIGKILL of the sweep its children live on
+//! (orphans): each point folder holds `sweep.pid`, and a new sweep that
+//! finds that process alive stops it with SIGINT and resumes the point from
+//! the checkpoint it writes.
+
+use std::collections::VecDeque;
+use std::fs::OpenOptions;
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, anyhow};
+
+use crate::error::input;
+use crate::manifest::{self, Entry, Manifest, SEED_RULE, Status};
+use crate::outdir::{CHECKPOINT, SUMMARY};
+use crate::scene_file;
+use crate::signals::Signals;
+use crate::sweep_plan::{self, Point};
+use crate::sweep_spec::{self, CliSweep, SweepSpec};
+
+/// The pid of a point's running child, in its folder.
+const PID_FILE: &str = "sweep.pid";
+/// The child's stdout and stderr, appended per session.
+const LOG_FILE: &str = "run.log";
+
+/// Options of `edisks sweep` that are not part of the sweep.
+#[derive(Clone, Debug, Default)]
+pub struct SweepOptions {
+    /// Worker threads (each runs one point at a time); None: all cores.
+    pub jobs: Option<usize>,
+    /// Write the manifest and commands.txt, run nothing.
+    pub dry_run: bool,
+    /// Print nothing but errors.
+    pub quiet: bool,
+}
+
+/// How a sweep ended.
+#[derive(Debug, PartialEq, Eq)]
+pub enum SweepOutcome {
+    /// Every point is done.
+    Done,
+    /// Some points failed (their number).
+    Failed(usize),
+    /// Stopped by a signal; the sweep resumes when run again.
+    Interrupted(i32),
+}
+
+/// Plans, records and runs a sweep.
+pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
+    let spec = sweep_spec::resolve(cli)?;
+    let base = scene_file::load(&spec.scene, &spec.sets)?;
+    let base_seed = base.file.run.seed;
+    let points = sweep_plan::points(&spec, base_seed);
+    // Every point's overrides are checked before anything runs: a typo in
+    // an `extra` set fails now, not an hour in.
+    for p in &points {
+        scene_file::load(&spec.scene, &p.overrides)
+            .with_context(|| format!("point {} of the sweep", p.name))?;
+    }
+    let dir = spec.out.clone();
+    std::fs::create_dir_all(dir.join("points"))
+        .map_err(|e| input(format!("{}: cannot create: {e}", dir.display())))?;
+    let manifest = plan_manifest(&spec, &dir, base_seed, &base, points)?;
+    manifest.write(&dir)?;
+    manifest::write_commands(&manifest, &dir)?;
+    let todo: VecDeque<usize> = manifest
+        .points
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.status != Status::Done)
+        .map(|(i, _)| i)
+        .collect();
+    let note = |s: &str| {
+        if !opts.quiet {
+            eprintln!("{s}");
+        }
+    };
+    note(&format!(
+        "edisks sweep: {} points in {} ({} done, {} to run)",
+        manifest.points.len(),
+        dir.display(),
+        manifest.points.len() - todo.len(),
+        todo.len()
+    ));
+    if opts.dry_run || todo.is_empty() {
+        return Ok(SweepOutcome::Done);
+    }
+    let jobs = opts
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, todo.len());
+    let signals = Signals::install()?;
+    let shared = Arc::new(Shared {
+        manifest: Mutex::new(manifest),
+        queue: Mutex::new(todo),
+        dir: dir.clone(),
+        signals,
+        quiet: opts.quiet,
+        exe: std::env::current_exe().context("locating the edisks program")?,
+        started: Instant::now(),
+    });
+    let handles: Vec<_> = (0..jobs)
+        .map(|_| {
+            let s = Arc::clone(&shared);
+            std::thread::spawn(move || s.work())
+        })
+        .collect();
+    let mut first_error = None;
+    for h in handles {
+        match h.join() {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => {
+                first_error.get_or_insert(e);
+            }
+            Err(_) => {
+                first_error.get_or_insert(anyhow!("a sweep worker panicked"));
+            }
+        }
+    }
+    if let Some(e) = first_error {
+        return Err(e);
+    }
+    let m = shared.manifest.lock().map_err(|_| anyhow!("poisoned"))?;
+    let count = |s: Status| m.points.iter().filter(|e| e.status == s).count();
+    note(&format!(
+        "edisks sweep: {} done, {} failed, {} interrupted, {} pending ({:.0} s)",
+        count(Status::Done),
+        count(Status::Failed),
+        count(Status::Interrupted),
+        count(Status::Pending),
+        shared.started.elapsed().as_secs_f64()
+    ));
+    if let Some(sig) = shared.signals.received() {
+        return Ok(SweepOutcome::Interrupted(sig));
+    }
+    match count(Status::Failed) {
+        0 => Ok(SweepOutcome::Done),
+        n => Ok(SweepOutcome::Failed(n)),
+    }
+}
+
+/// The manifest for this sweep: the existing one's entries kept (a point is
+/// matched by name and must have the same overrides), statuses re-read
+/// from the point folders.
+fn plan_manifest(
+    spec: &SweepSpec,
+    dir: &Path,
+    base_seed: u64,
+    base: &scene_file::LoadedScene,
+    points: Vec<Point>,
+) -> Result<Manifest> {
+    let old = Manifest::read(dir)?;
+    if let Some(old) = &old {
+        if old.sweep.scene != spec.scene || old.sweep.param != spec.param {
+            return Err(input(format!(
+                "{}: holds a sweep of {} over {}, not {} over {}; use another --out",
+                dir.display(),
+                old.sweep.param,
+                old.sweep.scene.display(),
+                spec.param,
+                spec.scene.display()
+            )));
+        }
+        for p in &points {
+            if let Some(e) = old.points.iter().find(|e| e.point.name == p.name)
+                && e.point.overrides != p.overrides
+            {
+                return Err(input(format!(
+                    "{}: point {} was run with other overrides ({}); use another --out",
+                    dir.display(),
+                    p.name,
+                    e.point.overrides.join(" ")
+                )));
+            }
+        }
+    }
+    let mut entries: Vec<Entry> = Vec::new();
+    for p in points {
+        let folder = format!("points/{}", p.name);
+        let mut e = Entry {
+            point: p,
+            dir: folder,
+            status: Status::Pending,
+            exit_code: None,
+            wall_seconds: None,
+        };
+        if let Some(o) = old
+            .as_ref()
+            .and_then(|o| o.points.iter().find(|x| x.point.name == e.point.name))
+        {
+            e.exit_code = o.exit_code;
+        }
+        refresh(&mut e, dir);
+        entries.push(e);
+    }
+    // Points of an earlier, longer list stay in the record.
+    if let Some(old) = old {
+        for o in old.points {
+            if !entries.iter().any(|e| e.point.name == o.point.name) {
+                let mut o = o;
+                refresh(&mut o, dir);
+                entries.push(o);
+            }
+        }
+    }
+    Ok(Manifest {
+        program: format!("edisks {}", env!("CARGO_PKG_VERSION")),
+        sweep: spec.clone(),
+        base_seed,
+        seed_rule: SEED_RULE.to_string(),
+        cwd: std::env::current_dir()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        n: base.resolved.n,
+        width: base.info().width,
+        points: entries,
+    })
+}
+
+/// The point's status as its folder shows it.
+fn refresh(e: &mut Entry, dir: &Path) {
+    let folder = Manifest::point_dir(dir, e);
+    match read_summary(&folder) {
+        Some(s) if s["complete"] == true => {
+            e.status = Status::Done;
+            e.wall_seconds = s["wall_seconds"].as_f64();
+        }
+        _ if folder.join(CHECKPOINT).is_file() => e.status = Status::Interrupted,
+        _ if e.status == Status::Failed || e.exit_code.is_some_and(|c| c == 1 || c == 2) => {
+            e.status = Status::Failed;
+        }
+        _ => e.status = Status::Pending,
+    }
+}
+
+fn read_summary(folder: &Path) -> Option<serde_json::Value> {
+    serde_json::from_slice(&std::fs::read(folder.join(SUMMARY)).ok()?).ok()
+}
+
+struct Shared {
+    manifest: Mutex<Manifest>,
+    queue: Mutex<VecDeque<usize>>,
+    dir: PathBuf,
+    signals: Signals,
+    quiet: bool,
+    exe: PathBuf,
+    started: Instant,
+}
+
+impl Shared {
+    fn work(&self) -> Result<()> {
+        loop {
+            if self.signals.received().is_some() {
+                return Ok(());
+            }
+            let Some(i) = self
+                .queue
+                .lock()
+                .map_err(|_| anyhow!("poisoned"))?
+                .pop_front()
+            else {
+                return Ok(());
+            };
+            self.run_point(i)?;
+        }
+    }
+
+    fn entry(&self, i: usize) -> Result<(Manifest, Entry)> {
+        let m = self.manifest.lock().map_err(|_| anyhow!("poisoned"))?;
+        Ok((m.clone(), m.points[i].clone()))
+    }
+
+    fn set_status(&self, i: usize, status: Status, code: Option<i32>) -> Result<()> {
+        let mut m = self.manifest.lock().map_err(|_| anyhow!("poisoned"))?;
+        let e = &mut m.points[i];
+        e.status = status;
+        e.exit_code = code;
+        if status == Status::Done {
+            e.wall_seconds = read_summary(&Manifest::point_dir(&self.dir, e))
+                .and_then(|s| s["wall_seconds"].as_f64());
+        }
+        m.write(&self.dir)
+    }
+
+    fn run_point(&self, i: usize) -> Result<()> {
+        let (m, e) = self.entry(i)?;
+        let folder = Manifest::point_dir(&self.dir, &e);
+        std::fs::create_dir_all(&folder)
+            .with_context(|| format!("creating {}", folder.display()))?;
+        stop_orphan(&folder);
+        if read_summary(&folder).is_some_and(|s| s["complete"] == true) {
+            // An orphan finished it meanwhile.
+            return self.set_status(i, Status::Done, Some(0));
+        }
+        let resume = folder.join(CHECKPOINT).is_file();
+        let args = if resume {
+            vec![
+                "run".to_string(),
+                "--quiet".to_string(),
+                "--resume".to_string(),
+                folder.display().to_string(),
+            ]
+        } else {
+            let mut a = manifest::run_args(&m, &self.dir, &e);
+            a.push("--force".to_string());
+            a
+        };
+        let log = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(folder.join(LOG_FILE))
+            .with_context(|| format!("opening {}", folder.join(LOG_FILE).display()))?;
+        let mut child = Command::new(&self.exe)
+            .args(&args)
+            .stdin(Stdio::null())
+            .stdout(log.try_clone()?)
+            .stderr(log)
+            .process_group(0)
+            .spawn()
+            .with_context(|| format!("starting {}", self.exe.display()))?;
+        std::fs::write(folder.join(PID_FILE), child.id().to_string())
+            .with_context(|| format!("writing {}", folder.join(PID_FILE).display()))?;
+        self.set_status(i, Status::Running, None)?;
+        self.note(&format!(
+            "  {} {} ({})",
+            if resume { "resume" } else { "start " },
+            e.point.name,
+            e.point.overrides.last().map_or("", String::as_str)
+        ));
+        let code = self.wait(&mut child)?;
+        std::fs::remove_file(folder.join(PID_FILE)).ok();
+        let complete = read_summary(&folder).is_some_and(|s| s["complete"] == true);
+        let status = match code {
+            Some(0) if complete => Status::Done,
+            _ if folder.join(CHECKPOINT).is_file() && !matches!(code, Some(1) | Some(2)) => {
+                Status::Interrupted
+            }
+            _ => Status::Failed,
+        };
+        self.set_status(i, status, code)?;
+        let elapsed = self.started.elapsed().as_secs_f64();
+        self.note(&format!(
+            "  {:<11} {} (exit {}; sweep at {elapsed:.0} s){}",
+            format!("{status:?}").to_lowercase(),
+            e.point.name,
+            code.map_or("by signal".to_string(), |c| c.to_string()),
+            if status == Status::Failed {
+                format!("; see {}", folder.join(LOG_FILE).display())
+            } else {
+                String::new()
+            }
+        ));
+        Ok(())
+    }
+
+    /// Waits for the child, passing on one SIGINT when the sweep is asked
+    /// to stop.
+    fn wait(&self, child: &mut Child) -> Result<Option<i32>> {
+        let mut forwarded = false;
+        loop {
+            if let Some(st) = child.try_wait()? {
+                return Ok(st.code());
+            }
+            if !forwarded && self.signals.received().is_some() {
+                forwarded = true;
+                send_sigint(child.id());
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    fn note(&self, s: &str) {
+        if !self.quiet {
+            eprintln!("{s}");
+        }
+    }
+}
+
+/// SIGINT through kill(1): no unsafe, no libc.
+fn send_sigint(pid: u32) {
+    Command::new("kill")
+        .arg("-INT")
+        .arg(pid.to_string())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .ok();
+}
+
+/// If a child of an earlier (killed) sweep still runs this point, stops it
+/// with SIGINT and waits until it has written its checkpoint and exited.
+fn stop_orphan(folder: &Path) {
+    let Some(pid) = std::fs::read_to_string(folder.join(PID_FILE))
+        .ok()
+        .and_then(|s| s.trim().parse::<u32>().ok())
+    else {
+        return;
+    };
+    let alive = || {
+        std::fs::read(format!("/proc/{pid}/cmdline")).is_ok_and(|c| {
+            let c = String::from_utf8_lossy(&c).replace('\0', " ");
+            // Zombies have an empty command line; a reused pid runs
+            // something else.
+            c.contains("edisks") && c.contains(&folder.display().to_string())
+        })
+    };
+    if alive() {
+        send_sigint(pid);
+        let t0 = Instant::now();
+        while alive() && t0.elapsed() < Duration::from_secs(600) {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+    std::fs::remove_file(folder.join(PID_FILE)).ok();
+}

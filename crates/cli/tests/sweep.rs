@@ -1,0 +1,316 @@
+//! `edisks sweep`, `report` and `plot` end to end on the shipped reduced
+//! sweep (scenes/sweeps/smoke.toml): the manifest and commands.txt, an
+//! interrupted sweep (SIGINT, then SIGKILL) that resumes without redoing a
+//! finished point, replicas merged into sweep.csv, figures and the report.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::SystemTime;
+
+use common::*;
+use serde_json::Value;
+
+fn smoke() -> PathBuf {
+    scenes_dir().join("sweeps/smoke.toml")
+}
+
+fn edisks_cmd(cwd: &Path, args: &[&str]) -> Command {
+    let mut c = edisks(cwd);
+    c.args(args);
+    c
+}
+
+fn manifest(dir: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+fn done_points(dir: &Path) -> Vec<String> {
+    manifest(dir)["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| {
+            let s = std::fs::read(dir.join(p["dir"].as_str().unwrap()).join("summary.json"))
+                .ok()
+                .and_then(|b| serde_json::from_slice::<Value>(&b).ok());
+            s.is_some_and(|s| s["complete"] == true)
+        })
+        .map(|p| p["dir"].as_str().unwrap().to_string())
+        .collect()
+}
+
+/// (mtime, bytes) of every finished point's summary.json.
+fn fingerprints(dir: &Path) -> BTreeMap<String, (SystemTime, Vec<u8>)> {
+    done_points(dir)
+        .into_iter()
+        .map(|p| {
+            let f = dir.join(&p).join("summary.json");
+            let m = std::fs::metadata(&f).unwrap().modified().unwrap();
+            (p, (m, std::fs::read(&f).unwrap()))
+        })
+        .collect()
+}
+
+fn sweep_args<'a>(out: &'a str, smoke: &'a str) -> Vec<&'a str> {
+    vec![
+        "sweep",
+        smoke,
+        "--out",
+        out,
+        "--jobs",
+        "2",
+        "--replicas",
+        "2",
+    ]
+}
+
+#[test]
+fn sweep_interrupt_resume_report_plot() {
+    let dir = scratch("sweep");
+    let smoke = smoke();
+    let smoke = smoke.to_str().unwrap();
+    let out = dir.join("sw");
+
+    // Dry run: the plan only.
+    let dry = edisks_cmd(
+        &dir,
+        &[
+            "sweep",
+            smoke,
+            "--out",
+            "dry",
+            "--replicas",
+            "2",
+            "--dry-run",
+            "-q",
+        ],
+    )
+    .output()
+    .unwrap();
+    ok(&dry);
+    let m = manifest(&dir.join("dry"));
+    let points = m["points"].as_array().unwrap();
+    assert_eq!(points.len(), 6, "3 values x 2 replicas");
+    let mut seeds: Vec<u64> = points.iter().map(|p| p["seed"].as_u64().unwrap()).collect();
+    seeds.sort();
+    seeds.dedup();
+    assert_eq!(seeds.len(), 6, "every point has its own seed");
+    for p in points {
+        assert_eq!(p["status"], "pending");
+        let o: Vec<&str> = p["overrides"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        assert!(o.contains(&format!("run.seed={}", p["seed"]).as_str()));
+        assert!(o.iter().any(|s| s.starts_with("gravity.g=")));
+    }
+    let commands = std::fs::read_to_string(dir.join("dry/commands.txt")).unwrap();
+    let lines: Vec<&str> = commands.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(lines.len(), 6);
+    for (l, p) in lines.iter().zip(points) {
+        assert!(l.starts_with("edisks run "), "{l}");
+        assert!(
+            l.contains(&format!("--out dry/{}", p["dir"].as_str().unwrap())),
+            "{l}"
+        );
+        assert!(l.contains(&format!("run.seed={}", p["seed"])), "{l}");
+    }
+
+    // Interrupt the sweep with SIGINT once a point is done and another has
+    // a checkpoint.
+    let out_s = out.to_str().unwrap();
+    let child = edisks_cmd(&dir, &sweep_args(out_s, smoke))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for("a finished point", || {
+        out.join("manifest.json").exists() && !done_points(&out).is_empty()
+    });
+    send_signal(&child, "INT");
+    let res = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&res.stderr);
+    let first = fingerprints(&out);
+    assert!(!first.is_empty());
+    if first.len() < 6 {
+        assert_eq!(res.status.code(), Some(130), "{err}");
+        assert!(err.contains("resume"), "{err}");
+    }
+    let statuses: Vec<String> = manifest(&out)["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["status"].as_str().unwrap().to_string())
+        .collect();
+    assert!(statuses.iter().all(|s| s != "running"), "{statuses:?}");
+
+    // Run again and SIGKILL it: its children live on; the next sweep stops
+    // them and resumes from their checkpoints.
+    let child = edisks_cmd(&dir, &sweep_args(out_s, smoke))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    send_signal(&child, "KILL");
+    let mut child = child;
+    child.wait().unwrap();
+
+    // Finish.
+    let res = edisks_cmd(&dir, &sweep_args(out_s, smoke))
+        .output()
+        .unwrap();
+    ok(&res);
+    let last = fingerprints(&out);
+    assert_eq!(last.len(), 6, "every point finished");
+    for (p, fp) in &first {
+        assert!(last[p] == *fp, "{p} was redone");
+    }
+    for p in manifest(&out)["points"].as_array().unwrap() {
+        assert_eq!(p["status"], "done");
+        assert!(
+            !out.join(p["dir"].as_str().unwrap())
+                .join("sweep.pid")
+                .exists()
+        );
+    }
+    // Nothing left to do: a fourth run is a no-op.
+    let again = edisks_cmd(&dir, &sweep_args(out_s, smoke))
+        .output()
+        .unwrap();
+    ok(&again);
+    assert!(String::from_utf8_lossy(&again.stderr).contains("6 done, 0 to run"));
+    assert_eq!(fingerprints(&out), last);
+
+    // Report: sweep.csv with replicas merged.
+    let rep = edisks_cmd(
+        &dir,
+        &[
+            "report",
+            out_s,
+            "--markdown",
+            "sw/report.md",
+            "--figures",
+            "sw/figs",
+        ],
+    )
+    .output()
+    .unwrap();
+    ok(&rep);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut rows = csv.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = rows.map(|r| r.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    for key in [
+        "gravity.g",
+        "lambda",
+        "phase",
+        "replicas",
+        "a_max",
+        "a_max_err",
+        "mu",
+        "collision_rate",
+        "flatness_max",
+        "h_fmax",
+        "fit_fixed_p",
+        "floor_hit_rate",
+    ] {
+        assert!(header.contains(&key), "{key} not in {header:?}");
+    }
+    let col = |k: &str| header.iter().position(|h| *h == k).unwrap();
+    // Lambda = 1/g, sorted; the merged a_max is the mean of the replicas
+    // and its error the larger of sqrt(e0^2 + e1^2)/2 and |x0 - x1|/2.
+    let lambdas: Vec<f64> = rows
+        .iter()
+        .map(|r| r[col("lambda")].parse().unwrap())
+        .collect();
+    assert!((lambdas[0] - 25.0).abs() < 1e-9 && (lambdas[1] - 250.0).abs() < 1e-9);
+    let m = manifest(&out);
+    for (row, g) in rows.iter().zip(["0.04", "0.004", "0.0015"]) {
+        let reps: Vec<(f64, f64)> = m["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["dir"].as_str().unwrap().contains(&format!("-g{g}-")))
+            .map(|p| {
+                let s = summary(&out.join(p["dir"].as_str().unwrap()));
+                let e = &s["estimates"]["a_max"];
+                (e["value"].as_f64().unwrap(), e["error"].as_f64().unwrap())
+            })
+            .collect();
+        assert_eq!(reps.len(), 2);
+        let mean: f64 = row[col("a_max")].parse().unwrap();
+        let err: f64 = row[col("a_max_err")].parse().unwrap();
+        let want_mean = (reps[0].0 + reps[1].0) / 2.0;
+        let want_err = ((reps[0].1.powi(2) + reps[1].1.powi(2)).sqrt() / 2.0)
+            .max((reps[0].0 - reps[1].0).abs() / 2.0);
+        assert!(
+            (mean - want_mean).abs() <= 1e-12 * want_mean.abs(),
+            "{mean} vs {want_mean}"
+        );
+        assert!(
+            (err - want_err).abs() <= 1e-9 * want_err,
+            "{err} vs {want_err}"
+        );
+        assert_eq!(row[col("replicas")], "2");
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("## Phases and transition points"));
+    assert!(
+        md.contains("figs/fig01-amax-mu.png"),
+        "links are relative to the report"
+    );
+    for f in [
+        "fig01-amax-mu.png",
+        "fig01-amax-mu.svg",
+        "fig05-flatness.png",
+        "fig03-collision-rate.png",
+    ] {
+        let p = out.join("figs").join(f);
+        assert!(std::fs::metadata(&p).is_ok_and(|m| m.len() > 1000), "{f}");
+    }
+
+    // Plot alone, PNG only.
+    let pl = edisks_cmd(&dir, &["plot", out_s, "--figures", "sw/figs2", "--no-svg"])
+        .output()
+        .unwrap();
+    ok(&pl);
+    assert!(out.join("figs2/fig01-amax-mu.png").is_file());
+    assert!(!out.join("figs2/fig01-amax-mu.svg").exists());
+}
+
+#[test]
+fn bad_sweeps_are_refused_before_anything_runs() {
+    let dir = scratch("sweep-bad");
+    let smoke = smoke();
+    let smoke = smoke.to_str().unwrap();
+    let r = edisks_cmd(
+        &dir,
+        &[
+            "sweep",
+            smoke,
+            "--out",
+            "x",
+            "--set",
+            "collisions.restitution=2",
+        ],
+    )
+    .output()
+    .unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(!dir.join("x/manifest.json").exists());
+    let scene = write_scene(&dir, "s.toml", SMALL);
+    let r = edisks_cmd(&dir, &["sweep", scene.to_str().unwrap(), "--out", "y"])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr(&r).contains("no parameter"), "{}", stderr(&r));
+    let r = edisks_cmd(&dir, &["report", "nowhere"]).output().unwrap();
+    assert_eq!(r.status.code(), Some(2));
+}
