@@ -157,7 +157,9 @@ fn fit_c(points: &[Point], key: &str, min_cpp: f64) -> Option<f64> {
 
 fn fmt_est(e: Option<&Estimate>) -> String {
     match e {
-        Some(e) if e.error.is_finite() => format!("{:.5} ± {:.2e} ({:.2} %)", e.value, e.error, 100.0 * rel(e)),
+        Some(e) if e.error.is_finite() => {
+            format!("{:.5} ± {:.2e} ({:.2} %)", e.value, e.error, 100.0 * rel(e))
+        }
         Some(e) => format!("{:.5} ± ?", e.value),
         None => "–".into(),
     }
@@ -322,8 +324,8 @@ fn main() {
         "\n## 3. The engine's numerical knobs\n\n\
          Lambda = 250, {len:.0} cpp from the same relaxed state (synchronised, so \
          the knob may differ from the relaxation's), sampling every tau. \
-         \"min pair\" is the audit's smallest centre distance at the end \
-         (no overlap means >= 1 - 1e-9); \"ledger\" the relative energy ledger \
+         \"min pair - d\" is the audit's smallest centre distance at the end \
+         minus the diameter (no overlap means >= -1e-9); \"ledger\" the relative energy ledger \
          error; \"TC\" the fraction of collisions the TC guard made elastic. \
          The observables differ between rows by their statistical error \
          only if the knob is harmless.\n\n\

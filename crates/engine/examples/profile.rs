@@ -5,7 +5,9 @@
 //! `profile relax box N CPP OUT.json`: the elastic periodic box at packing
 //! fraction 0.5. `profile run column LAMBDA|box N IN.json EVENTS`: restores
 //! the checkpoint and runs EVENTS events (the part to measure with
-//! `valgrind --tool=callgrind --toggle-collect='*System*run*'`).
+//! `valgrind --tool=callgrind --toggle-collect='*advance*'`).
+//! `profile fresh column LAMBDA|box N EVENTS`: builds from the lattice and
+//! runs EVENTS events, then prints the peak resident memory per disk.
 
 use std::time::Instant;
 
@@ -61,12 +63,17 @@ fn elastic_box(n: usize) -> Scene {
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let usage = "profile relax|run column LAMBDA|box N CPP|IN.json OUT.json|EVENTS";
-    assert!(a.len() == 6, "{usage}");
-    let scene = match a[2].as_str() {
+    assert!(a.len() == 6 || (a.len() == 5 && a[1] == "fresh"), "{usage}");
+    let mut scene = match a[2].as_str() {
         "column" => column(a[3].parse().expect("lambda")),
         "box" => elastic_box(a[3].parse().expect("n")),
         _ => panic!("{usage}"),
     };
+    // EDISKS_CELL = cell size: the run starts from the synchronised state
+    // of the checkpoint on a grid of that cell size.
+    let cell: Option<f64> = std::env::var("EDISKS_CELL")
+        .ok()
+        .map(|c| c.parse().expect("cell"));
     match a[1].as_str() {
         "relax" => {
             let cpp: f64 = a[4].parse().expect("cpp");
@@ -91,7 +98,13 @@ fn main() {
                 serde_json::from_str(&std::fs::read_to_string(&a[4]).expect("read"))
                     .expect("checkpoint");
             let events: u64 = a[5].parse().expect("events");
-            let mut sim = restore(&scene, &ck, ()).expect("restore");
+            let mut sim = match cell {
+                Some(c) => {
+                    scene.run.cell_size = c;
+                    build(&scene, Some(&ck), ()).expect("build")
+                }
+                None => restore(&scene, &ck, ()).expect("restore"),
+            };
             let c0 = sim.counters();
             let t = Instant::now();
             sim.advance(Limits {
@@ -116,6 +129,28 @@ fn main() {
                 stale / ev,
                 sim.audit().min_pair_distance
             );
+        }
+        "fresh" => {
+            // Built from the lattice, no checkpoint: peak RSS per disk.
+            let events: u64 = a[4].parse().expect("events");
+            let mut sim = build(&scene, None, ()).expect("build");
+            sim.advance(Limits {
+                max_events: events,
+                ..Limits::default()
+            })
+            .expect("run");
+            let n = sim.info().n as f64;
+            let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+            for key in ["VmHWM", "VmRSS"] {
+                if let Some(l) = status.lines().find(|l| l.starts_with(key)) {
+                    let kb: f64 = l
+                        .split_whitespace()
+                        .nth(1)
+                        .and_then(|x| x.parse().ok())
+                        .unwrap_or(f64::NAN);
+                    println!("{key} {kb} kB = {:.1} bytes per disk", kb * 1024.0 / n);
+                }
+            }
         }
         _ => panic!("{usage}"),
     }

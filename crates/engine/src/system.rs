@@ -118,7 +118,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             let dj = &disks[j as usize];
             // The disk itself (same image) is rejected inside as receding.
             if let Some(t) = pair_time::<F, SHIFTED>(&self.field, di, dj, shift, *horizon) {
-                let t = t.max(self.now);
+                // Contact times are never NaN, so a plain select does
+                // (`f64::max` spends instructions on NaN handling).
+                let t = if t < self.now { self.now } else { t };
                 // Equal times go to the lower partner index, so the choice
                 // does not depend on the order of the cell lists (which a
                 // restored run rebuilds differently).
