@@ -188,15 +188,35 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         }
         let di = self.disks.d[iu];
         let (cx, cy) = self.grid.coords(di.cell);
-        let mut nb = [Neighbour {
-            cell: 0,
-            shift: Vec2::zeros(),
-        }; 9];
-        let count = self.grid.leading_edge(cx, cy, dx, dy, &mut nb);
         let (wall, horizon) = self.wall_and_exit(&di, cx, cy);
         let mut best = old;
         let mut h = horizon.min(old.time);
-        self.scan_shifted(&di, &nb[..count], &mut best, &mut h);
+        if self.grid.interior(cx, cy) {
+            // The far column or row of the new stencil, no images: three
+            // cells straight from the index (the general stencil costs
+            // several times the scan of three mostly empty cells).
+            let (c, nx) = (di.cell, self.grid.nx);
+            let edge = if dx > 0 {
+                let e = c + 1;
+                [e - nx, e, e + nx]
+            } else if dx < 0 {
+                let e = c - 1;
+                [e - nx, e, e + nx]
+            } else {
+                let e = if dy > 0 { c + nx } else { c - nx };
+                [e - 1, e, e + 1]
+            };
+            for cell in edge {
+                self.scan_cell::<false>(&di, cell, Vec2::zeros(), &mut best, &mut h);
+            }
+        } else {
+            let mut nb = [Neighbour {
+                cell: 0,
+                shift: Vec2::zeros(),
+            }; 9];
+            let count = self.grid.leading_edge(cx, cy, dx, dy, &mut nb);
+            self.scan_shifted(&di, &nb[..count], &mut best, &mut h);
+        }
         self.commit(i, best, wall);
     }
 
