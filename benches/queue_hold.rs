@@ -17,8 +17,11 @@ const TABLE: usize = 1 << 16;
 /// Pending-entry counts.
 const SIZES: [usize; 3] = [1_000, 100_000, 1_000_000];
 
-/// Increment distributions: name and sampler from a uniform on [0, 1).
-const DISTRIBUTIONS: [(&str, fn(&mut Xoshiro256PlusPlus) -> f64); 3] = [
+/// Draws one increment.
+type Sampler = fn(&mut Xoshiro256PlusPlus) -> f64;
+
+/// Increment distributions, by name.
+const DISTRIBUTIONS: [(&str, Sampler); 3] = [
     // Exponential, mean 1.
     ("exponential", |r| -(1.0 - r.random::<f64>()).ln()),
     // Uniform on [0, 2).
@@ -90,7 +93,7 @@ fn bench_queue<Q: EventQueue<Event<u8>>>(
 
 fn queue_hold(c: &mut Criterion) {
     for (dist, sample) in DISTRIBUTIONS {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x5eed_0f_ed15c5);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x5eed_0fed_15c5);
         let incs: Vec<f64> = (0..TABLE).map(|_| sample(&mut rng)).collect();
         let mut group = c.benchmark_group(format!("hold/{dist}"));
         group.throughput(Throughput::Elements(1));
