@@ -130,7 +130,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                         partner: j,
                         stamp: 0,
                     };
-                    *horizon = horizon.min(t);
+                    if t < *horizon {
+                        *horizon = t;
+                    }
                 }
             }
             j = dj.next;
@@ -162,7 +164,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             let nx = self.grid.nx;
             let c = di.cell;
             for row in [c - nx, c, c + nx] {
-                for cell in row - 1..=row + 1 {
+                // An array, not `row - 1..=row + 1`: inclusive ranges cost
+                // an extra flag test per step.
+                for cell in [row - 1, row, row + 1] {
                     self.scan_cell::<false>(&di, cell, Vec2::zeros(), &mut best, &mut h);
                 }
             }
@@ -190,7 +194,11 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         let (cx, cy) = self.grid.coords(di.cell);
         let (wall, horizon) = self.wall_and_exit(&di, cx, cy);
         let mut best = old;
-        let mut h = horizon.min(old.time);
+        let mut h = if old.time < horizon {
+            old.time
+        } else {
+            horizon
+        };
         if self.grid.interior(cx, cy) {
             // The far column or row of the new stencil, no images: three
             // cells straight from the index (the general stencil costs
@@ -230,18 +238,21 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         let now = self.now;
         let g = self.field.g();
         let (lo, hi) = self.grid.bounds_xy(cx, cy);
-        let mut best: Option<(f64, Kind)> = None;
+        let (mut wall_time, mut wall_kind) = (f64::INFINITY, Kind::Floor);
         if self.boundary.wall_reachable(lo.y, hi.y)
             && let Some((dt, kind)) = self.boundary.wall_event(d.r.y, d.v.y, g)
         {
-            best = Some(((d.t + dt).max(now), kind));
+            let t = d.t + dt;
+            (wall_time, wall_kind) = (if t < now { now } else { t }, kind);
         }
-        let wall_time = best.map_or(f64::INFINITY, |b| b.0);
-        if let Some((t, kind)) = cell_exit(d.r, d.v, d.t, g, lo, hi, now)
-            && best.is_none_or(|b| t < b.0)
-        {
-            best = Some((t, kind));
-        }
+        let (exit, exit_kind) = cell_exit(d.r, d.v, d.t, g, lo, hi, now);
+        let best = if exit < wall_time {
+            Some((exit, exit_kind))
+        } else if wall_time < f64::INFINITY {
+            Some((wall_time, wall_kind))
+        } else {
+            None
+        };
         (best, wall_time)
     }
 
