@@ -58,15 +58,18 @@ pub fn num_err(v: f64, e: f64) -> String {
         return "n/a".into();
     }
     if !(e.is_finite() && e > 0.0) {
-        return format!("{}", sig(v, 4));
+        return sig(v, 4);
     }
     let digits = (-(e.log10().floor()) + 1.0).max(0.0) as usize;
     format!("{v:.digits$} ± {e:.digits$}")
 }
 
 fn sig(v: f64, n: i32) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
+    if !v.is_finite() {
+        return "n/a".into();
+    }
+    if v == 0.0 {
+        return "0".into();
     }
     let d = (n - 1 - v.abs().log10().floor() as i32).max(0) as usize;
     format!("{v:.d$}")
@@ -123,24 +126,28 @@ fn image(
     name: &str,
     alt: &str,
 ) -> bool {
-    if !figs.iter().any(|f| f.name == name) {
+    let Some(fig) = figs.iter().find(|f| f.name == name) else {
         let _ = writeln!(
             out,
             "*(figure {name} not drawn: its data are not in this sweep)*\n"
         );
         return false;
-    }
+    };
     let rel = relative(
         md.parent().unwrap_or(Path::new("")),
         &fig_dir.join(format!("{name}.png")),
     );
     let svg = rel.with_extension("svg");
-    let _ = writeln!(
-        out,
-        "![{alt}]({}) ([SVG]({}))\n",
-        rel.display(),
-        svg.display()
-    );
+    if fig.vector {
+        let _ = writeln!(
+            out,
+            "![{alt}]({}) ([SVG]({}))\n",
+            rel.display(),
+            svg.display()
+        );
+    } else {
+        let _ = writeln!(out, "![{alt}]({})\n", rel.display());
+    }
     true
 }
 
@@ -206,8 +213,8 @@ fn study(out: &mut String, data: &SweepData) {
     let paper_len = reference("run_length").value;
     let _ = writeln!(
         out,
-        "- Run length: relaxation {relax:.0} collisions per particle (nothing measured), then production {} collisions per particle (measured: {:.0} to {:.0}). The paper ran {paper_len:.0} per particle after relaxation: ours are {:.1} % of that, {:.1} times shorter, so our statistical errors are about √{:.1} = {:.1} times the paper's (for the same correlation times).",
-        sig(prod, 6),
+        "- Run length: relaxation {relax:.0} collisions per particle (nothing measured), then production {:.0} collisions per particle (measured: {:.0} to {:.0}). The paper ran {paper_len:.0} per particle after relaxation: ours are {:.1} % of that, {:.1} times shorter, so our statistical errors are about √{:.1} = {:.1} times the paper's (for the same correlation times).",
+        prod,
         mn(&cpp),
         mx(&cpp),
         100.0 * prod / paper_len,
@@ -236,7 +243,7 @@ fn phase_section(out: &mut String, data: &SweepData, ph: &Phases) {
     let _ = writeln!(out, "## Phases and transition points\n");
     let _ = writeln!(
         out,
-        "Rule (crates/cli/src/phases.rs): a point is fluidized if f(H_fmax) − 2σ > {} (the flatness of an exponential PDF; the paper's \"sharp rise of f ... is clear evidence of the appearance of the fluidized holes\"), else CP. A fluidized point is GTP if C_vxvx(R)/C_vxvx(0) at H_Amax has its minimum over 0 < R ≤ L_x/2 at R ≥ {} L_x/2 and that minimum is negative (no negative minimum inside the range, C(L_x/2) < 0: Sec. III.D, IV.C), else LFP. Each transition is bracketed by the last point of the lower phase and the first point from which all higher points are in the upper phases; the estimate interpolates the signal's crossing of its threshold (log f for CL, the position of the minimum for LG); the uncertainty is half the bracket or the shift of the crossing when the signals move by 1σ, whichever is larger. Cross-check: the breaks of the best three-segment piecewise-linear least-squares fit of A_max(Λ) and of μ(Λ) (the paper's cusps).\n",
+        "Rule (crates/cli/src/phases.rs): a point is fluidized if f(H_fmax) − 2σ > {} (between the CP level, 3 to 7, and the LFP level, about 20: the paper's \"sharp rise of f ... is clear evidence of the appearance of the fluidized holes\"; the exponential PDF's 6 is reached inside CP near the transition), else CP. A fluidized point is GTP if C_vxvx(R)/C_vxvx(0) at H_Amax has its minimum over 0 < R ≤ L_x/2 at R ≥ {} L_x/2 and that minimum is negative (no negative minimum inside the range, C(L_x/2) < 0: Sec. III.D, IV.C), else LFP. Each transition is bracketed by the last point of the lower phase and the first point from which all higher points are in the upper phases; the estimate interpolates the signal's crossing of its threshold (log f for CL, the position of the minimum for LG); the uncertainty is half the bracket or the shift of the crossing when the signals move by 1σ, whichever is larger. Cross-check: the breaks of the best three-segment piecewise-linear least-squares fit of A_max(Λ) and of μ(Λ) (the paper's cusps).\n",
         phases::F_THRESHOLD,
         phases::ARGMIN_THRESHOLD
     );
@@ -680,6 +687,15 @@ pub fn report(
         } else {
             hl.join(", ")
         }
+    );
+
+    // Size study.
+    let _ = writeln!(o, "### Figs. 16 and 17: size dependence (N_w = 400)\n");
+    o.push_str(&quote("f_250_400"));
+    let _ = writeln!(
+        o,
+        "Not run in this study (N = {} only): the sweep file scenes/sweeps/paper-size.toml runs N_w = 400 at Λ = 200, 250, 333.3, 454.5, 588.2 and 833.3; `edisks report runs/paper-size` draws its hole patterns (Fig. 17) and merges its scalars the same way.\n",
+        data.manifest.n
     );
 
     // All points.

@@ -3,10 +3,13 @@
 //!
 //! Rule (written into the report):
 //!
-//! - Fluidized (LFP or GTP) if f(H_fmax) exceeds 6, the flatness of an
-//!   exponential (Laplace) PDF, by more than twice its error: the paper's
-//!   "sharp rise of f ... is clear evidence of the appearance of the
-//!   fluidized holes" (Sec. III.B.6); CP stays near 3 to 5. Otherwise CP.
+//! - Fluidized (LFP or GTP) if f(H_fmax) exceeds 10 by more than twice
+//!   its error: the paper's "sharp rise of f ... is clear evidence of the
+//!   appearance of the fluidized holes" (Sec. III.B.6), from CP values of
+//!   3 to 7 to about 20 in LFP. 10 is the geometric middle of the two
+//!   levels (sqrt(5 x 20)); the flatness of an exponential PDF, 6, is
+//!   already reached inside CP close to the transition, so it would not
+//!   separate the phases. Otherwise CP.
 //! - A fluidized point is GTP if C_vxvx(R) at H_Amax has no negative
 //!   minimum inside (0, L_x/2): its minimum over R lies in the last 10 % of
 //!   the range (R >= 0.9 L_x/2) and is negative (Sec. III.D, IV.C: "no
@@ -51,8 +54,9 @@ impl Phase {
     }
 }
 
-/// f of an exponential PDF: the CP-LFP threshold.
-pub const F_THRESHOLD: f64 = 6.0;
+/// The CP-LFP threshold of f(H_fmax): between the CP level (3 to 7) and
+/// the LFP level (about 20).
+pub const F_THRESHOLD: f64 = 10.0;
 /// Fraction of L_x/2 beyond which the correlation minimum counts as "at
 /// L_x/2" (GTP).
 pub const ARGMIN_THRESHOLD: f64 = 0.9;

@@ -54,6 +54,7 @@ fn x_span(data: &SweepData) -> (f64, f64) {
 fn xy(title: &str, y_label: &str, series: Vec<Series>) -> XyPanel {
     XyPanel {
         title: title.into(),
+        x_range: None,
         x_label: LAMBDA.into(),
         y_label: y_label.into(),
         series,
@@ -67,6 +68,7 @@ fn figure(name: &str, panels: Vec<XyPanel>, columns: usize) -> Figure {
         panels: panels.into_iter().map(Panel::Xy).collect(),
         columns,
         panel_size: (1000, 720),
+        vector: true,
     }
 }
 
@@ -110,7 +112,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     let span = x_span(data);
     let cl = paper::LAMBDA_CL;
     let lg = paper::LAMBDA_LG;
-    let mut out = Vec::new();
+    let mut out: Vec<Figure> = Vec::new();
 
     // Fig. 1: A_max and mu.
     let a = column(data, "a_max");
@@ -306,6 +308,18 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
             )],
         );
         out.push(figure("fig14b-surface-peak", vec![p1, p2], 2));
+    }
+    // One Lambda axis for every figure over the whole sweep (Fig. 9 and the
+    // CP companion keep their own).
+    for f in &mut out {
+        if f.name == "fig09-cp-packing" || f.name == "fig14b-surface-peak" {
+            continue;
+        }
+        for p in &mut f.panels {
+            if let Panel::Xy(p) = p {
+                p.x_range = Some(span);
+            }
+        }
     }
     out
 }

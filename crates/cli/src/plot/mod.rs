@@ -47,6 +47,9 @@ pub struct Figure {
     pub columns: usize,
     /// Width, height of one panel.
     pub panel_size: (u32, u32),
+    /// Also written as SVG (not for thousands of disks or arrows: the
+    /// PNG says the same in a tenth of the bytes).
+    pub vector: bool,
 }
 
 /// Turns a plotters error into ours.
@@ -91,7 +94,7 @@ impl Figure {
             self.draw(&root)?;
         }
         let mut out = vec![png];
-        if svg {
+        if svg && self.vector {
             let path = dir.join(format!("{}.svg", self.name));
             {
                 let root = SVGBackend::new(&path, size).into_drawing_area();

@@ -26,6 +26,9 @@ fn fig(name: &str, panels: Vec<Panel>, columns: usize, size: (u32, u32)) -> Figu
         panels,
         columns,
         panel_size: size,
+        vector: !(name.starts_with("fig02")
+            || name.starts_with("fig11")
+            || name.starts_with("fig12")),
     }
 }
 
@@ -248,7 +251,12 @@ fn fig13(data: &SweepData) -> Option<Figure> {
         };
         let n = g.first().summary["n"].as_f64().unwrap_or(f64::NAN);
         let rate = g.get("collision_rate").mean;
-        let dt = (n / rate).max(1e-9);
+        // The paper's window N / rate, but never shorter than the
+        // sampling interval (dense beds collide ~15,000 times per tau).
+        let dt_sample = g.first().summary["scene"]["run"]["sample_interval"]
+            .as_f64()
+            .unwrap_or(1.0);
+        let dt = (n / rate).max(dt_sample);
         let pts = windowed(&t, dt);
         if pts.is_empty() {
             continue;
@@ -330,6 +338,10 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 500) else {
             continue;
         };
+        // A column of width d holds a disk or two per layer, so h of one
+        // column in one sample is noisy; a running mean over 11 columns
+        // (periodic) shows the waves.
+        p.values = smooth_x(&p.values, p.nx, 5);
         // Colour range: the central 96 % of the heights shown.
         let mut vs: Vec<f64> = p.values.iter().copied().filter(|v| v.is_finite()).collect();
         vs.sort_by(f64::total_cmp);
@@ -339,12 +351,33 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let (a, b) = (vs[vs.len() / 50], vs[vs.len() - 1 - vs.len() / 50]);
         p.range = (a, b);
         p.title = format!(
-            "Fig. 14: {}, surface height h(x, t): {a:.1} d (dark) to {b:.1} d (bright)",
+            "Fig. 14: {}, h(x, t) (mean over 11 d): {a:.1} d (dark) to {b:.1} d (bright)",
             lam(l)
         );
         panels.push(Panel::Heat(p));
     }
     (!panels.is_empty()).then(|| fig("fig14-surface-pattern", panels, 3, (900, 900)))
+}
+
+/// Periodic running mean over 2 half + 1 columns of each row.
+fn smooth_x(v: &[f64], nx: usize, half: usize) -> Vec<f64> {
+    let mut out = vec![f64::NAN; v.len()];
+    for (row, chunk) in v.chunks(nx).enumerate() {
+        for i in 0..nx {
+            let (mut s, mut c) = (0.0, 0.0);
+            for k in 0..=2 * half {
+                let x = chunk[(i + nx + k - half) % nx];
+                if x.is_finite() {
+                    s += x;
+                    c += 1.0;
+                }
+            }
+            if c > 0.0 {
+                out[row * nx + i] = s / c;
+            }
+        }
+    }
+    out
 }
 
 /// The hole patterns of `lambdas` (Figs. 15 and 17).
@@ -470,6 +503,11 @@ fn arrow_panel(data: &SweepData, l: f64, t: f64, fig_no: &str) -> Option<Panel> 
     if a.is_empty() {
         return None;
     }
+    // Show the bed: up to a little above its highest start position
+    // (99th percentile; a few disks fly far higher).
+    let mut ys: Vec<f64> = a.iter().map(|p| p.1).collect();
+    ys.sort_by(f64::total_cmp);
+    let top = ys[(ys.len() * 99) / 100] + 3.0;
     Some(Panel::Arrows(ArrowPanel {
         title: format!(
             "Fig. {fig_no}: {}, displacements over {t:.0} τ (dark: rightward)",
@@ -477,7 +515,7 @@ fn arrow_panel(data: &SweepData, l: f64, t: f64, fig_no: &str) -> Option<Panel> 
         ),
         arrows: a,
         width: data.width(),
-        y: (0.0, 40.0),
+        y: (0.0, top),
     }))
 }
 

@@ -88,7 +88,8 @@ pub struct XyPanel {
 /// Short tick labels: 0.004, 25, 1e+04.
 pub fn tick(v: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    // Round-off at a tick on zero (3e-18) reads as zero.
+    if a < 1e-12 {
         "0".into()
     } else if !(1e-3..1e5).contains(&a) {
         format!("{v:.0e}")
