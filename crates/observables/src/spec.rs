@@ -262,7 +262,7 @@ impl ObservablesSpec {
                 "at most 10^6 layers (max_height / layer_thickness)",
             ));
         }
-        if info.periodic_y && !(self.layer_thickness <= info.height) {
+        if info.periodic_y && self.layer_thickness > info.height {
             return Err(out_of_range(
                 "layer_thickness",
                 self.layer_thickness,
