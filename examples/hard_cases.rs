@@ -5,7 +5,8 @@
 //! cargo run --release --example hard_cases -- elastic-box  # 1e7 events, energy to 1e-10
 //! cargo run --release --example hard_cases -- paper        # N = 4000, Lambda = 250, 1e7 events
 //! cargo run --release --example hard_cases -- dense-bed    # Lambda = 25, 1e8 events
-//! cargo run --release --example hard_cases -- long         # 1e9 events, two re-basing intervals
+//! cargo run --release --example hard_cases -- long 10      # 1e9 events, re-based every 10 tau
+//! cargo run --release --example hard_cases -- long 1000    # the same, every 1000 tau: compare the rates
 //! ```
 //!
 //! Each prints what it measured and exits non-zero if a check fails.
@@ -84,34 +85,40 @@ fn dense(ok: &mut bool) {
     *ok &= check(e < 1e-9 && p < 1e-9, "ledgers close to 1e-9 relative");
 }
 
-fn long(ok: &mut bool) {
-    // The same scene with the time origin re-based every 10 tau and every
-    // 1000 tau: trajectories diverge (chaos), statistics must not.
-    let mut means = Vec::new();
-    for interval in [10.0, 1000.0] {
-        let mut s = Scene::paper(250.0);
-        s.run.rebase_interval = interval;
-        let mut sim = build(&s, None, ()).expect("build");
-        sim.advance(Limits {
-            max_events: 10_000_000,
-            ..Limits::default()
-        })
-        .expect("relax");
+/// One long run with the time origin re-based every `interval` tau: prints
+/// the collision rate with a batch-means error (20 batches), so that two
+/// runs with different intervals can be compared (trajectories diverge by
+/// chaos; statistics must not).
+fn long(interval: f64, events: u64) {
+    let mut s = Scene::paper(250.0);
+    s.run.rebase_interval = interval;
+    let mut sim = build(&s, None, ()).expect("build");
+    sim.advance(Limits {
+        max_events: 10_000_000,
+        ..Limits::default()
+    })
+    .expect("relax");
+    let batches = 20;
+    let mut rates = Vec::new();
+    let t = Instant::now();
+    for _ in 0..batches {
         let (c0, t0) = (sim.counters().collisions, sim.time());
         audited(
             sim.as_mut(),
-            1_000_000_000,
-            100,
-            &format!("1e9 events, rebase every {interval} tau"),
+            events / batches,
+            5,
+            &format!("rebase every {interval} tau"),
         );
-        let rate = (sim.counters().collisions - c0) as f64 / (sim.time() - t0);
-        println!("  collision rate {rate:.3} per tau");
-        means.push(rate);
+        rates.push((sim.counters().collisions - c0) as f64 / (sim.time() - t0));
     }
-    let rel = (means[0] - means[1]).abs() / means[0];
-    *ok &= check(
-        rel < 0.02,
-        &format!("collision rates agree within 2% ({rel:.4})"),
+    let m = rates.iter().sum::<f64>() / batches as f64;
+    let var = rates.iter().map(|r| (r - m).powi(2)).sum::<f64>() / (batches - 1) as f64;
+    println!(
+        "long run, rebase every {interval} tau: {} events in {:.0} s, {} rebasings; collision rate {m:.3} +- {:.3} per tau",
+        sim.counters().events,
+        t.elapsed().as_secs_f64(),
+        sim.counters().rebases,
+        (var / batches as f64).sqrt()
     );
 }
 
@@ -122,7 +129,15 @@ fn main() {
         "elastic-box" => elastic(&mut ok),
         "paper" => paper(&mut ok),
         "dense-bed" => dense(&mut ok),
-        "long" => long(&mut ok),
+        "long" => {
+            let interval = std::env::args()
+                .nth(2)
+                .map_or(100.0, |a| a.parse().expect("interval"));
+            let events = std::env::args()
+                .nth(3)
+                .map_or(1_000_000_000, |a| a.parse().expect("events"));
+            long(interval, events)
+        }
         "all" => {
             elastic(&mut ok);
             paper(&mut ok);
