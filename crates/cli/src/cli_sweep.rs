@@ -100,6 +100,10 @@ pub struct ReportArgs {
     /// PNG figures only.
     #[arg(long)]
     no_svg: bool,
+    /// A size-study sweep folder (N_w = 400, scenes/sweeps/paper-size.toml)
+    /// for Figs. 16 and 17.
+    #[arg(long, value_name = "DIR")]
+    size: Option<PathBuf>,
 }
 
 /// `edisks plot`.
@@ -142,6 +146,7 @@ pub fn report(a: ReportArgs) -> ExitCode {
         no_figures: a.no_figures,
         no_svg: a.no_svg,
         command: command_line(),
+        size: a.size,
     };
     finish(crate::report::report(&a.dir, &opts))
 }

@@ -94,12 +94,19 @@ fn verdict(ours: Merged, paper: f64, tol: f64) -> String {
     } else {
         String::new()
     };
-    let ok = z.abs() <= 2.0 || rel.abs() <= tol;
-    format!(
-        "**{}** ({z_txt}{:+.0} %)",
-        if ok { "agrees" } else { "disagrees" },
-        100.0 * rel
-    )
+    let how = if z.abs() <= 2.0 {
+        "**agrees** (within 2σ: "
+    } else if rel.abs() <= tol {
+        "**agrees** (within the paper's precision, taken as ±"
+    } else {
+        "**disagrees** ("
+    };
+    let tol_txt = if how.contains('±') {
+        format!("{:.0} %: ", 100.0 * tol)
+    } else {
+        String::new()
+    };
+    format!("{how}{tol_txt}{z_txt}{:+.0} %)", 100.0 * rel)
 }
 
 fn at(data: &SweepData, l: f64, key: &str) -> Merged {
@@ -243,7 +250,7 @@ fn phase_section(out: &mut String, data: &SweepData, ph: &Phases) {
     let _ = writeln!(out, "## Phases and transition points\n");
     let _ = writeln!(
         out,
-        "Rule (crates/cli/src/phases.rs): a point is fluidized if f(H_fmax) − 2σ > {} (between the CP level, 3 to 7, and the LFP level, about 20: the paper's \"sharp rise of f ... is clear evidence of the appearance of the fluidized holes\"; the exponential PDF's 6 is reached inside CP near the transition), else CP. A fluidized point is GTP if C_vxvx(R)/C_vxvx(0) at H_Amax has its minimum over 0 < R ≤ L_x/2 at R ≥ {} L_x/2 and that minimum is negative (no negative minimum inside the range, C(L_x/2) < 0: Sec. III.D, IV.C), else LFP. Each transition is bracketed by the last point of the lower phase and the first point from which all higher points are in the upper phases; the estimate interpolates the signal's crossing of its threshold (log f for CL, the position of the minimum for LG); the uncertainty is half the bracket or the shift of the crossing when the signals move by 1σ, whichever is larger. Cross-check: the breaks of the best three-segment piecewise-linear least-squares fit of A_max(Λ) and of μ(Λ) (the paper's cusps).\n",
+        "Rule (crates/cli/src/phases.rs): CP below the onset, fluidized from it on; the onset is the lowest Λ with f(H_fmax) − 2σ > {} (between the CP level, 3 to 7, and the LFP level, about 20: the paper's \"sharp rise of f ... is clear evidence of the appearance of the fluidized holes\"; the exponential PDF's 6 is reached inside CP near the transition, and f falls again in GTP as the layer dissolves, so it marks the onset only). A fluidized point is GTP if C_vxvx(R)/C_vxvx(0) at H_Amax has its minimum over 0 < R ≤ L_x/2 at R ≥ {} L_x/2 and that minimum is negative (no negative minimum inside the range, C(L_x/2) < 0: Sec. III.D, IV.C), else LFP. Each transition is bracketed by the last point of the lower phase below the first point of the upper phase, and the first point from which all higher points are in the upper phase (points of both phases inside the bracket, from noise near the transition, widen it: then the estimate is its middle and the uncertainty half its width); otherwise the estimate interpolates the signal's crossing of its threshold (log f for CL, the position of the minimum for LG); the uncertainty is half the bracket or the shift of the crossing when the signals move by 1σ, whichever is larger. Cross-check: the breaks of the best three-segment piecewise-linear least-squares fit of A_max(Λ) and of μ(Λ) (the paper's cusps).\n",
         phases::F_THRESHOLD,
         phases::ARGMIN_THRESHOLD
     );
@@ -336,6 +343,7 @@ fn groups_in<'a>(data: &'a SweepData, ph: &Phases, phase: Phase) -> Vec<&'a Grou
 
 /// The report.
 pub fn report(
+    size: Option<&SweepData>,
     data: &SweepData,
     ph: &Phases,
     figs: &[Figure],
@@ -692,11 +700,46 @@ pub fn report(
     // Size study.
     let _ = writeln!(o, "### Figs. 16 and 17: size dependence (N_w = 400)\n");
     o.push_str(&quote("f_250_400"));
-    let _ = writeln!(
-        o,
-        "Not run in this study (N = {} only): the sweep file scenes/sweeps/paper-size.toml runs N_w = 400 at Λ = 200, 250, 333.3, 454.5, 588.2 and 833.3; `edisks report runs/paper-size` draws its hole patterns (Fig. 17) and merges its scalars the same way.\n",
-        data.manifest.n
-    );
+    match size {
+        None => {
+            let _ = writeln!(
+                o,
+                "Not run in this study (N = {} only): the sweep file scenes/sweeps/paper-size.toml runs N_w = 400 at Λ = 200, 250, 333.3, 454.5, 588.2 and 833.3; `edisks report DIR --size runs/paper-size` adds its figures and numbers here.\n",
+                data.manifest.n
+            );
+        }
+        Some(sz) => {
+            let (w, w0) = (sz.width(), data.width());
+            image(&mut o, figs, md, fig_dir, "fig16-size-pdf", "size pdf");
+            image(
+                &mut o,
+                figs,
+                md,
+                fig_dir,
+                "fig17-hole-pattern-400",
+                "holes 400",
+            );
+            let (relax, prod, _) = run_params(sz);
+            let f4 = at(sz, 250.0, "flatness_max");
+            let _ = writeln!(
+                o,
+                "Size study: N = {}, N_w = {:.0}, {} values, relaxation {relax:.0} and production {prod:.0} collisions per particle (the paper: 30,000). f(H_fmax) at 250: {} (N_w = {w:.0}) against the paper's 23.0 at N_w = 400: {}; N_w = {w0:.0}: {}. A_max at 250: {} (N_w = {w:.0}), {} (N_w = {w0:.0}); the paper finds A_max and μ independent of N_w. Longest hole lifetimes at N_w = {w:.0}: {}.\n",
+                sz.manifest.n,
+                sz.width(),
+                sz.groups.len(),
+                pm(f4),
+                verdict(f4, 23.0, 0.1),
+                pm(at(data, 250.0, "flatness_max")),
+                pm(at(sz, 250.0, "a_max")),
+                pm(at(data, 250.0, "a_max")),
+                sz.groups
+                    .iter()
+                    .map(|g| format!("{:.0} τ ({:.1})", g.get("hole_lifetime_max").mean, g.lambda))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
 
     // All points.
     let _ = writeln!(o, "## Every point\n");

@@ -3,26 +3,30 @@
 //!
 //! Rule (written into the report):
 //!
-//! - Fluidized (LFP or GTP) if f(H_fmax) exceeds 10 by more than twice
-//!   its error: the paper's "sharp rise of f ... is clear evidence of the
-//!   appearance of the fluidized holes" (Sec. III.B.6), from CP values of
-//!   3 to 7 to about 20 in LFP. 10 is the geometric middle of the two
-//!   levels (sqrt(5 x 20)); the flatness of an exponential PDF, 6, is
-//!   already reached inside CP close to the transition, so it would not
-//!   separate the phases. Otherwise CP.
+//! - CP below the onset, fluidized (LFP or GTP) from it on: the onset is
+//!   the lowest Lambda at which f(H_fmax) exceeds 10 by more than twice its
+//!   error, the paper's "sharp rise of f ... clear evidence of the
+//!   appearance of the fluidized holes" (Sec. III.B.6), from CP values of 3
+//!   to 7 to about 20 in LFP. 10 is the geometric middle of the two levels
+//!   (sqrt(5 x 20)); the flatness of an exponential PDF, 6, is already
+//!   reached inside CP close to the transition. The phases follow each
+//!   other in Lambda (the paper), and f falls again in GTP as the layer
+//!   dissolves, so f marks the onset only.
 //! - A fluidized point is GTP if C_vxvx(R) at H_Amax has no negative
 //!   minimum inside (0, L_x/2): its minimum over R lies in the last 10 % of
 //!   the range (R >= 0.9 L_x/2) and is negative (Sec. III.D, IV.C: "no
 //!   negative minimum for all R less than L_x/2", C(L_x/2) < 0 above
 //!   Lambda_LG). Otherwise LFP. Without the correlation table, unknown.
-//! - Lambda_CL is bracketed by the last CP point and the next point, from
-//!   which every higher point is fluidized. The
-//!   estimate is the crossing of the signal with its threshold by linear
-//!   interpolation between the two bracketing points; its uncertainty is
-//!   half the bracket (the grid cannot place a sharp rise more finely) or
-//!   the shift of the crossing when the two signals move by one error,
-//!   whichever is larger. Lambda_LG likewise with the position of the
-//!   correlation minimum (threshold 0.9 L_x/2).
+//! - A transition is bracketed by the last point of the lower phase below
+//!   the first point of the upper one, and the first point from which
+//!   every higher point is in the upper phase. If that bracket holds
+//!   points of both phases (noise near the transition), the estimate is
+//!   its middle and the uncertainty half its width. Otherwise the estimate
+//!   is the crossing of the signal with its threshold, interpolated
+//!   linearly between the two points (log f for CL, the position of the
+//!   correlation minimum for LG), and its uncertainty half the bracket (the
+//!   grid cannot place a sharp rise more finely) or the shift of the
+//!   crossing when the two signals move by one error, whichever is larger.
 //! - Cross-check (the paper's Fig. 1 cusps): the breaks of the best
 //!   three-segment piecewise-linear fit of A_max(Lambda), and of mu, over
 //!   the grid (breaks at grid points, least squares).
@@ -112,9 +116,19 @@ fn turbulent(g: &Group) -> Option<bool> {
 /// Classifies every group of the sweep.
 pub fn classify(data: &SweepData) -> Phases {
     let gs = &data.groups;
+    let onset = gs.iter().position(|g| fluidized(g) == Some(true));
+    let fl: Vec<Option<bool>> = gs
+        .iter()
+        .enumerate()
+        .map(|(i, g)| match onset {
+            Some(k) if i >= k => Some(true),
+            _ => fluidized(g),
+        })
+        .collect();
     let phase: Vec<Phase> = gs
         .iter()
-        .map(|g| match fluidized(g) {
+        .zip(&fl)
+        .map(|(g, f)| match f {
             Some(false) => Phase::Cp,
             Some(true) => match turbulent(g) {
                 Some(true) => Phase::Gtp,
@@ -125,9 +139,11 @@ pub fn classify(data: &SweepData) -> Phases {
         })
         .collect();
     let lam: Vec<f64> = gs.iter().map(|g| g.lambda).collect();
-    let fl: Vec<Option<bool>> = gs.iter().map(fluidized).collect();
     let f = |g: &Group| g.get("flatness_max");
     let cl = bracket(&fl).map(|(i, j)| {
+        if j != i + 1 {
+            return midpoint(lam[i], lam[j]);
+        }
         let (a, b) = (f(&gs[i]), f(&gs[j]));
         let (ea, eb) = (finite_or_zero(a.error), finite_or_zero(b.error));
         transition(
@@ -148,6 +164,9 @@ pub fn classify(data: &SweepData) -> Phases {
         })
         .collect();
     let lg = bracket(&tu).and_then(|(i, j)| {
+        if j != i + 1 {
+            return Some(midpoint(lam[i], lam[j]));
+        }
         let s = |g: &Group| g.get("vx_corr_argmin_over_half").mean;
         let (a, b) = (s(&gs[i]), s(&gs[j]));
         if !(a.is_finite() && b.is_finite()) {
@@ -196,8 +215,9 @@ fn finite_or_zero(x: f64) -> f64 {
     if x.is_finite() { x } else { 0.0 }
 }
 
-/// (i, j): the last `false` before the first index from which every known
-/// value is `true`, and that index.
+/// (i, j): j is the first index from which every known value is `true`;
+/// i is the last `false` before the first `true` (so a mixed stretch from
+/// noise near the transition widens the bracket instead of hiding in it).
 fn bracket(flags: &[Option<bool>]) -> Option<(usize, usize)> {
     let known: Vec<(usize, bool)> = flags
         .iter()
@@ -206,7 +226,22 @@ fn bracket(flags: &[Option<bool>]) -> Option<(usize, usize)> {
         .collect();
     let last_false = known.iter().rposition(|(_, f)| !f)?;
     let (j, _) = *known.get(last_false + 1)?;
-    Some((known[last_false].0, j))
+    let first_true = known.iter().position(|(_, f)| *f)?;
+    let i = known[..first_true]
+        .iter()
+        .rposition(|(_, f)| !f)
+        .map_or(known[last_false].0, |k| known[k].0);
+    Some((i, j))
+}
+
+/// A bracket that holds points of both phases: its middle, half its width.
+fn midpoint(a: f64, b: f64) -> Transition {
+    Transition {
+        below: a,
+        above: b,
+        estimate: 0.5 * (a + b),
+        error: 0.5 * (b - a),
+    }
 }
 
 /// Crossing of `level` by the line through (x.0, y.0), (x.1, y.1), with
@@ -281,7 +316,8 @@ mod tests {
         let t = Some(true);
         let f = Some(false);
         assert_eq!(bracket(&[f, f, t, t]), Some((1, 2)));
-        assert_eq!(bracket(&[f, t, f, None, t]), Some((2, 4)));
+        assert_eq!(bracket(&[f, t, f, None, t]), Some((0, 4)));
+        assert_eq!(bracket(&[f, f, t, f, t, t]), Some((1, 4)));
         assert_eq!(bracket(&[t, t]), None);
         assert_eq!(bracket(&[f, f]), None);
     }

@@ -8,6 +8,7 @@ mod disks;
 pub mod figures;
 mod heat;
 mod runs_figs;
+pub mod size_figs;
 pub mod style;
 mod xy;
 

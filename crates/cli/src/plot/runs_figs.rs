@@ -26,9 +26,11 @@ fn fig(name: &str, panels: Vec<Panel>, columns: usize, size: (u32, u32)) -> Figu
         panels,
         columns,
         panel_size: size,
-        vector: !(name.starts_with("fig02")
-            || name.starts_with("fig11")
-            || name.starts_with("fig12")),
+        // Thousands of disks, arrows or cells: the PNG says the same in a
+        // fraction of the bytes.
+        vector: !["fig02", "fig11", "fig12", "fig14-", "fig15", "fig17"]
+            .iter()
+            .any(|p| name.starts_with(p)),
     }
 }
 
@@ -85,7 +87,7 @@ fn fig04(data: &SweepData) -> Option<Figure> {
 }
 
 /// sigma = sqrt(<v^2>) of a binned PDF.
-fn pdf_sigma(v: &[f64], p: &[f64]) -> f64 {
+pub fn pdf_sigma(v: &[f64], p: &[f64]) -> f64 {
     let (mut m0, mut m2) = (0.0, 0.0);
     for (v, p) in v.iter().zip(p) {
         if p.is_finite() {
@@ -161,7 +163,7 @@ fn fig06(data: &SweepData) -> Option<Figure> {
 }
 
 /// sigma of the two-component law: sqrt of its second moment.
-fn paper_sigma(t: &TwoComponent) -> f64 {
+pub fn paper_sigma(t: &TwoComponent) -> f64 {
     let (mut m0, mut m2) = (0.0, 0.0);
     let h = 1e-4;
     for i in -40000..=40000 {
@@ -335,7 +337,7 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let Some(t) = table(g, "surface_pattern.csv") else {
             continue;
         };
-        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 500) else {
+        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 250) else {
             continue;
         };
         // A column of width d holds a disk or two per layer, so h of one
@@ -356,7 +358,7 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         );
         panels.push(Panel::Heat(p));
     }
-    (!panels.is_empty()).then(|| fig("fig14-surface-pattern", panels, 3, (900, 900)))
+    (!panels.is_empty()).then(|| fig("fig14-surface-pattern", panels, 3, (640, 640)))
 }
 
 /// Periodic running mean over 2 half + 1 columns of each row.
@@ -388,7 +390,7 @@ pub fn hole_figure(data: &SweepData, name: &str, fig_no: u32, lambdas: &[f64]) -
         let Some(t) = table(g, "holes_pattern.csv") else {
             continue;
         };
-        let Some(mut p) = grid(&t, "hole", data.width(), 10240.0, 640) else {
+        let Some(mut p) = grid(&t, "hole", data.width(), 10240.0, 400) else {
             continue;
         };
         p.binary = true;
@@ -397,7 +399,7 @@ pub fn hole_figure(data: &SweepData, name: &str, fig_no: u32, lambdas: &[f64]) -
         panels.push(Panel::Heat(p));
     }
     let n = panels.len();
-    (n > 0).then(|| fig(name, panels, n.min(3), (800, 900)))
+    (n > 0).then(|| fig(name, panels, n.min(3), (640, 760)))
 }
 
 fn fig15(data: &SweepData) -> Option<Figure> {
@@ -463,7 +465,7 @@ fn fig02(data: &SweepData) -> Vec<Figure> {
                 })
             })
             .collect();
-        out.push(fig(&format!("fig02{tag}-snapshots"), ps, 1, (1400, 420)));
+        out.push(fig(&format!("fig02{tag}-snapshots"), ps, 1, (1000, 300)));
     }
     out
 }
@@ -526,7 +528,7 @@ fn fig11_12(data: &SweepData) -> Vec<Figure> {
         .filter_map(|t| arrow_panel(data, 25.0, t, "11"))
         .collect();
     if !p11.is_empty() {
-        out.push(fig("fig11-displacement", p11, 1, (1400, 440)));
+        out.push(fig("fig11-displacement", p11, 1, (1000, 320)));
     }
     let p12: Vec<Panel> = [
         (175.4, 150.0, "12a"),
@@ -537,7 +539,7 @@ fn fig11_12(data: &SweepData) -> Vec<Figure> {
     .filter_map(|(l, t, n)| arrow_panel(data, l, t, n))
     .collect();
     if !p12.is_empty() {
-        out.push(fig("fig12-displacement", p12, 1, (1400, 440)));
+        out.push(fig("fig12-displacement", p12, 1, (1000, 320)));
     }
     out
 }

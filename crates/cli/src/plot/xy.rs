@@ -235,6 +235,14 @@ impl XyPanel {
                     .map_err(pe)?;
             }
             if marks {
+                // Points outside the axes are not drawn (plotters would
+                // pile them up on the frame).
+                let pts: Vec<(f64, f64, f64)> = pts
+                    .iter()
+                    .copied()
+                    .filter(|p| xr.contains(&p.0) && yr.contains(&p.1))
+                    .collect();
+                let radius = if pts.len() > 60 { 3 } else { 6 };
                 let bars: Vec<(f64, f64, f64)> = pts
                     .iter()
                     .copied()
@@ -251,7 +259,7 @@ impl XyPanel {
                 .map_err(pe)?;
                 c.draw_series(
                     pts.iter()
-                        .map(|&(x, y, _)| Circle::new((x, y), 6, col.filled())),
+                        .map(|&(x, y, _)| Circle::new((x, y), radius, col.filled())),
                 )
                 .map_err(pe)?;
             }

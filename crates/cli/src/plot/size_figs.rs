@@ -1,0 +1,86 @@
+//! The size study (Sec. IV.A): Fig. 16, the v_x PDF at Lambda = 250 for
+//! N_w = 200 and 400 with the paper's fits (beta = 0.85 and 0.82), and
+//! Fig. 17, the hole patterns at N_w = 400.
+
+use edisks_observables::TwoComponent;
+
+use super::runs_figs::{hole_figure, paper_sigma, pdf_sigma};
+use super::xy::{Kind, Series, XyPanel};
+use super::{Figure, Panel};
+use crate::points_data::SweepData;
+use crate::table::Table;
+
+/// Figs. 16 and 17 from the main sweep and the size sweep.
+pub fn size_figures(main: &SweepData, size: &SweepData) -> Vec<Figure> {
+    let mut out = Vec::new();
+    let mut s = Vec::new();
+    for (i, d) in [main, size].into_iter().enumerate() {
+        let Some(g) = d.at_lambda(250.0) else {
+            continue;
+        };
+        let Some(t) = Table::read_opt(&g.first().dir.join("vx_pdf_hamax.csv")) else {
+            continue;
+        };
+        let (Some(v), Some(p)) = (t.col("v"), t.col("pdf")) else {
+            continue;
+        };
+        let sigma = pdf_sigma(&v, &p);
+        let pts: Vec<(f64, f64)> = v
+            .iter()
+            .zip(&p)
+            .filter(|(_, p)| **p > 0.0)
+            .map(|(v, p)| (v / sigma, p * sigma))
+            .collect();
+        s.push(Series::xy(
+            format!("ours, N_w = {:.0}", d.width()),
+            Kind::Points,
+            i,
+            &pts,
+        ));
+    }
+    for (beta, col) in [(0.85, 2), (0.82, 3)] {
+        let law = TwoComponent {
+            sigma_g: 0.048,
+            x0_over_sigma_g: 1.7,
+            beta,
+            p: 0.25,
+        };
+        let ps = paper_sigma(&law);
+        let curve: Vec<(f64, f64)> = (0..=400)
+            .map(|i| -6.0 + 12.0 * i as f64 / 400.0)
+            .map(|x| (x, law.density(x * ps) * ps))
+            .collect();
+        s.push(Series::xy(
+            format!("paper's fit, β = {beta}, p = 0.25"),
+            Kind::Line,
+            col,
+            &curve,
+        ));
+    }
+    if !s.is_empty() {
+        let p = XyPanel {
+            title: "Fig. 16: Λ = 250, v_x PDF at H_Amax, N_w = 200 and 400".into(),
+            x_label: "v_x / σ".into(),
+            y_label: "σ · PDF".into(),
+            y_log: true,
+            x_range: Some((-6.0, 6.0)),
+            y_range: Some((1e-5, 10.0)),
+            series: s,
+            ..XyPanel::default()
+        };
+        out.push(Figure {
+            name: "fig16-size-pdf".into(),
+            panels: vec![Panel::Xy(p)],
+            columns: 1,
+            panel_size: (1000, 720),
+            vector: true,
+        });
+    }
+    out.extend(hole_figure(
+        size,
+        "fig17-hole-pattern-400",
+        17,
+        &[200.0, 250.0, 333.3, 454.5, 588.2, 833.3],
+    ));
+    out
+}
