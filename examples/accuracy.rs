@@ -140,19 +140,26 @@ fn rel(e: &Estimate) -> f64 {
     (e.error / e.value).abs()
 }
 
-/// C in rel_error = C / sqrt(cpp), the geometric mean over the points of at
-/// least `min_cpp` (shorter runs have too few blocks for the error itself).
-fn fit_c(points: &[Point], key: &str, min_cpp: f64) -> Option<f64> {
-    let logs: Vec<f64> = points
+/// C in rel_error = C / sqrt(cpp) from the longest run, and whether the
+/// error already falls like 1/sqrt: C from the run a quarter as long agrees
+/// within a factor 1.4 (if C still grows with length, the error is not yet
+/// in that regime and the extrapolation is a lower bound on the cost).
+fn fit_c(points: &[Point], key: &str) -> Option<(f64, bool)> {
+    let c_at = |p: &Point| {
+        p.est
+            .get(key)
+            .map(|e| rel(e) * p.cpp.sqrt())
+            .filter(|c| c.is_finite() && *c > 0.0)
+    };
+    let last = points.last()?;
+    let c = c_at(last)?;
+    let quarter = points
         .iter()
-        .filter(|p| p.cpp >= min_cpp)
-        .filter_map(|p| p.est.get(key))
-        .map(rel)
-        .zip(points.iter().filter(|p| p.cpp >= min_cpp).map(|p| p.cpp))
-        .filter(|(e, _)| e.is_finite() && *e > 0.0)
-        .map(|(e, cpp)| (e * cpp.sqrt()).ln())
-        .collect();
-    (!logs.is_empty()).then(|| (logs.iter().sum::<f64>() / logs.len() as f64).exp())
+        .rev()
+        .find(|p| p.cpp <= 0.26 * last.cpp)
+        .and_then(c_at);
+    let settled = quarter.is_some_and(|q| c / q < 1.4 && q / c < 1.4);
+    Some((c, settled))
 }
 
 fn fmt_est(e: Option<&Estimate>) -> String {
@@ -182,8 +189,8 @@ fn main() {
     let started = Instant::now();
     let load_start = load();
     let mut md = String::new();
-    let relax_cpp = 500.0 * scale.min(1.0);
-    let lengths: Vec<f64> = [50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0]
+    let relax_cpp = 2000.0 * scale.min(1.0);
+    let lengths: Vec<f64> = [100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0]
         .iter()
         .map(|l| l * scale)
         .collect();
@@ -191,6 +198,7 @@ fn main() {
     // ---- 1. error against length and time ----
     let mut part1 = String::new();
     let mut summary = String::new();
+    let mut paper_cost = String::new();
     let mut states = BTreeMap::new();
     for lambda in [181.8, 250.0, 666.7] {
         eprintln!("Lambda = {lambda}: relaxing");
@@ -200,6 +208,12 @@ fn main() {
         states.insert(format!("{lambda}"), ck);
         let last = pts.last().expect("points");
         let cpu_per_cpp = last.cpu / last.cpp;
+        let _ = write!(
+            paper_cost,
+            "{}Lambda = {lambda}: {}",
+            if paper_cost.is_empty() { "" } else { "; " },
+            hours(1e5 * cpu_per_cpp)
+        );
         let _ = writeln!(
             part1,
             "\n### Lambda = {lambda}\n\nCPU time {:.2} s per 100 collisions per particle \
@@ -228,16 +242,17 @@ fn main() {
             );
         }
         for (key, name) in QUANTITIES {
-            let Some(c) = fit_c(&pts, key, 100.0 * scale) else {
-                let _ = writeln!(summary, "| {lambda} | {name} | – | – | – | – | – |");
+            let Some((c, settled)) = fit_c(&pts, key) else {
+                let _ = writeln!(summary, "| {lambda} | {name} | – | – | – | – | – | – |");
                 continue;
             };
             let l1 = (c / 0.01).powi(2);
             let l5 = (c / 0.05).powi(2);
             let _ = writeln!(
                 summary,
-                "| {lambda} | {name} | {:.3} | {:.0} | {} | {:.0} | {} |",
+                "| {lambda} | {name} | {:.3} | {} | {:.0} | {} | {:.0} | {} |",
                 c,
+                if settled { "yes" } else { "no" },
                 l5,
                 hours(l5 * cpu_per_cpp),
                 l1,
@@ -262,17 +277,24 @@ fn main() {
     let _ = writeln!(
         md,
         "\n## 1. Statistical error against run length\n\n\
-         Relative error ~ C / sqrt(cpp), with C the geometric mean of \
-         error x sqrt(cpp) over the measured points of at least {:.0} cpp \
-         (shorter runs have too few blocks to estimate their own error). \
-         The lengths for 1 % and 5 % are that law extrapolated, not measured; \
-         the times multiply them by the measured CPU time per cpp (sampling \
-         every tau). A_max, mu and f(H_fmax) are correlated over long times \
-         near a bifurcation, so their error falls slower than 1/sqrt at first: \
-         compare the measured rows.\n\n\
-         | Lambda | quantity | C | cpp for 5 % | CPU time | cpp for 1 % | CPU time |\n\
-         |---|---|---|---|---|---|---|\n{summary}",
-        100.0 * scale
+         Relative error ~ C / sqrt(cpp), with C = error x sqrt(cpp) of the \
+         longest run ({:.0} cpp). The lengths for 1 % and 5 % are that law \
+         extrapolated, not measured; the times multiply them by the measured \
+         CPU time per cpp (sampling every tau). \"1/sqrt\" says whether the \
+         run a quarter as long gives the same C within a factor 1.4: where it \
+         does not, the error has not yet reached its 1/sqrt regime (the \
+         quantity is correlated over more than the run, as A_max and \
+         f(H_fmax) are near a bifurcation), the block-average error itself \
+         is an underestimate, and the extrapolated lengths are lower bounds. \
+         Compare the measured rows below.\n\n\
+         | Lambda | quantity | C | 1/sqrt | cpp for 5 % | CPU time | cpp for 1 % | CPU time |\n\
+         |---|---|---|---|---|---|---|---|\n{summary}",
+        lengths.last().copied().unwrap_or(0.0)
+    );
+    let _ = writeln!(
+        md,
+        "\nThe paper's production length, 1e5 cpp per point, takes at the \
+         measured speed (sampling every tau) {paper_cost} of CPU on this core."
     );
     md.push_str(&part1);
 
@@ -365,6 +387,17 @@ fn main() {
     let _ = writeln!(
         md,
         "\n(The default row is run.rebase_interval = 100, no TC, run.cell_size = 1.)\n\n\
+         Every row is its own chaotic trajectory from the same state. Where \
+         the observables of two rows differ by more than their quoted errors, \
+         that is the underestimated error of short runs (part 1: at Lambda = \
+         250, A_max and mu have not reached their 1/sqrt regime at these \
+         lengths), not the knob. What the knobs themselves do shows in the \
+         other columns: the overlap residual and the ledger stay at round-off \
+         for every setting tried, and the CPU time grows for frequent \
+         re-basing (each one rebuilds the whole queue) and for cells larger \
+         than a diameter (more candidates per prediction). The TC guard with \
+         t_c up to 1e-3 tau acts on well under 1 % of the collisions at \
+         r = 0.9.\n\n\
          Total: {:.0} s wall; load average at the end {}.",
         started.elapsed().as_secs_f64(),
         load()
