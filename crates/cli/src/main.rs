@@ -15,6 +15,8 @@ mod csv;
 mod driver;
 mod envelope;
 mod error;
+#[cfg(test)]
+mod fuzz_tests;
 mod locate;
 mod manifest;
 mod markdown;

@@ -226,11 +226,24 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
         scene,
         resume,
     } = p;
+    // A dilute or very wide box gets larger cells, so that the grid never
+    // holds more than a few cells per disk (memory stays O(N)).
+    let budget = COLUMN_CELLS_PER_DISK * res.n as f64 + 1024.0;
+    let area = if info.periodic_y {
+        res.width * res.height
+    } else {
+        res.width
+    };
+    let cell_size = scene.run.cell_size.max(if info.periodic_y {
+        (area / budget).sqrt()
+    } else {
+        area / budget
+    });
     let grid_height = if info.periodic_y {
         res.height
     } else {
         // Cover the bed and a generous atmosphere, within the cell budget.
-        let nx = (res.width / scene.run.cell_size).floor().max(1.0);
+        let nx = (res.width / cell_size).floor().max(1.0);
         let budget_rows = (COLUMN_CELLS_PER_DISK * res.n as f64 / nx).max(4.0);
         let bed = res.n as f64 / res.width + 2.0;
         let wanted = (bed * 4.0 + 10.0 * (1.0 / res.g.max(1e-300)).min(1e4)).max(8.0);
@@ -241,7 +254,7 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
         h.max(2.0)
     };
     let periodic_height = info.periodic_y.then_some(res.height);
-    let mut grid = Grid::new(res.width, periodic_height, grid_height, scene.run.cell_size);
+    let mut grid = Grid::new(res.width, periodic_height, grid_height, cell_size);
     for i in 0..disks.len() {
         let cell = if resume.is_none() {
             grid.cell_of(disks.d[i].r)

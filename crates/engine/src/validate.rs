@@ -33,6 +33,13 @@ fn positive_finite(key: &str, v: f64) -> Result<f64, SceneError> {
     }
 }
 
+/// Most disks a scene may hold (about 256 GB of state at 256 bytes per disk).
+pub(crate) const MAX_DISKS: usize = 1_000_000_000;
+
+/// Largest box dimension, in diameters (keeps positions far from the limits
+/// of f64 resolution at the disk scale).
+pub(crate) const MAX_EXTENT: f64 = 1e9;
+
 impl Scene {
     /// Checks every range and resolves the geometry, or names the first
     /// offending key.
@@ -195,6 +202,7 @@ impl Scene {
                         return Err(err("box.n", n, "at most the disks that fit below the lid"));
                     }
                 }
+                check_size(n, w, if height.is_finite() { height } else { 0.0 })?;
                 Ok(Resolved {
                     n,
                     width: w,
@@ -260,6 +268,7 @@ impl Scene {
                         "fewer disks than fill the box (packing fraction < 0.9)",
                     ));
                 }
+                check_size(n, w, h)?;
                 Ok(Resolved {
                     n,
                     width: w,
@@ -269,4 +278,17 @@ impl Scene {
             }
         }
     }
+}
+
+fn check_size(n: usize, width: f64, height: f64) -> Result<(), SceneError> {
+    if n > MAX_DISKS {
+        return Err(err("box.n", n, "at most 10^9 disks"));
+    }
+    if width > MAX_EXTENT {
+        return Err(err("box.width", width, "at most 10^9 diameters"));
+    }
+    if height > MAX_EXTENT {
+        return Err(err("box.height", height, "at most 10^9 diameters"));
+    }
+    Ok(())
 }
