@@ -504,6 +504,9 @@ pub fn report(
         pm(at(data, 476.2, "fit_fixed_p")),
         verdict(at(data, 476.2, "fit_fixed_p"), 0.49, 0.1)
     );
+    o.push_str(
+        "*Why the shapes differ while f agrees*: many (σ_G, x0/σ_G, β, p) give the same flatness (Eq. for f), and the four fitted values are strongly correlated. Ours is a binned maximum-likelihood fit of the whole histogram (the tails to |v_x| = 2 included; crates/observables/src/fit.rs); the paper does not say how it fitted, and a fit by eye or by least squares on log φ weighs the centre and the tails differently. With the paper's shape held, p takes up the difference of shape, so p(250) is not comparable one to one; its growth with Λ (Fig. 7) is.\n\n",
+    );
 
     // Fig. 7
     let _ = writeln!(o, "### Fig. 7: weight p against Λ\n");
@@ -606,6 +609,11 @@ pub fn report(
         pm(at(data, 400.0, "vx_corr_half")),
         pm(at(data, 666.7, "vx_corr_half")),
     );
+    let _ = writeln!(
+        o,
+        "*Note*: near R = L_x/2 the errors of C/C(0) are 0.005 to 0.03 here, and a shallow minimum moves with the noise; where the classification is mixed near Λ_LG (phase table) the bracket of Λ_LG widens accordingly. The paper's runs are {:.1} times longer.\n",
+        reference("run_length").value / run_params(data).1
+    );
 
     // Figs. 11, 12
     let _ = writeln!(o, "### Figs. 11 and 12: displacement fields\n");
@@ -673,6 +681,9 @@ pub fn report(
         pm(at(data, 25.0, "surface_height_rms")),
         pm(at(data, 188.7, "surface_height_rms"))
     );
+    o.push_str(
+        "*Caveat*: h(x, t) is the observables crate's reading (per column of width d, where the column's area fraction first falls below half of A_max; docs/observables.md). In a column of width d this is noisy from sample to sample (the pattern is drawn as a running mean over 11 columns), and S(k, ω) is computed from the unsmoothed field, so its peak is a weak signal over a white background.\n\n",
+    );
 
     // Fig. 15
     let _ = writeln!(o, "### Fig. 15: fluidized holes (N_w = 200)\n");
@@ -695,6 +706,9 @@ pub fn report(
         } else {
             hl.join(", ")
         }
+    );
+    o.push_str(
+        "*Note*: with the paper's criterion (a column with fewer than N_h disks is a hole) count fluctuations around N_h flag about 40 % of the columns at every Λ from CP on (holes fraction in the phase table), so the mean hole fraction does not separate the phases; the large black domains of the patterns and the longest lifetimes do: near Λ_CL a hole opens and closes within the run, above it one hole persists for thousands of τ.\n\n",
     );
 
     // Size study.
