@@ -192,6 +192,23 @@ fn study(out: &mut String, data: &SweepData) {
         .filter_map(|r| r.scalars.get("collisions_per_particle").map(|v| v.0))
         .collect();
     let total: f64 = wall.iter().sum();
+    // Elapsed: from the earliest start (summary time minus its wall time)
+    // to the last summary written.
+    let stamps: Vec<(f64, f64)> = runs
+        .iter()
+        .filter_map(|r| {
+            let t = std::fs::metadata(r.dir.join("summary.json"))
+                .ok()?
+                .modified()
+                .ok()?
+                .duration_since(std::time::UNIX_EPOCH)
+                .ok()?
+                .as_secs_f64();
+            Some((t - r.scalars.get("wall_seconds")?.0, t))
+        })
+        .collect();
+    let elapsed = stamps.iter().map(|s| s.1).fold(f64::NEG_INFINITY, f64::max)
+        - stamps.iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
     let mn = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let mx = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let lams: Vec<f64> = data.groups.iter().map(|g| g.lambda).collect();
@@ -231,7 +248,8 @@ fn study(out: &mut String, data: &SweepData) {
     );
     let _ = writeln!(
         out,
-        "- Cost on this machine (2 shared cores, one point per core): {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point (sampling costs most at large Λ, where a fixed number of collisions spans the longest time). The paper's length would take about {:.0} core-hours at these speeds.",
+        "- Cost on this machine (2 cores shared with other work, one point per core): {:.0} s elapsed for the sweep, {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point (sampling costs most at large Λ, where a fixed number of collisions spans the longest time). The paper's length would take about {:.0} core-hours at these speeds.",
+        elapsed,
         total,
         total / 3600.0,
         mn(&wall),
@@ -521,6 +539,26 @@ pub fn report(
         .iter()
         .map(|g| format!("{} ({:.1})", pm(g.get("fit_fixed_p")), g.lambda))
         .collect();
+    let gp: Vec<f64> = gtp
+        .iter()
+        .map(|g| g.get("fit_fixed_p").mean)
+        .filter(|p| p.is_finite())
+        .collect();
+    if !gp.is_empty() {
+        let lo = gp.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = gp.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let plateau = gp.iter().all(|p| (p - 0.5).abs() <= 0.1);
+        let _ = writeln!(
+            o,
+            "In GTP our p runs from {lo:.2} to {hi:.2} over {} points: {} with the paper's plateau p ≈ 0.5 (taken as 0.4 to 0.6 at every GTP point).\n",
+            gp.len(),
+            if plateau {
+                "**agrees**"
+            } else {
+                "**disagrees**"
+            }
+        );
+    }
     let _ = writeln!(
         o,
         "Ours (held shape): LFP {}; GTP {}.\n",
@@ -708,7 +746,7 @@ pub fn report(
         }
     );
     o.push_str(
-        "*Note*: with the paper's criterion (a column with fewer than N_h disks is a hole) count fluctuations around N_h flag about 40 % of the columns at every Λ from CP on (holes fraction in the phase table), so the mean hole fraction does not separate the phases; the large black domains of the patterns and the longest lifetimes do: near Λ_CL a hole opens and closes within the run, above it one hole persists for thousands of τ.\n\n",
+        "*Note*: with the paper's criterion (a column with fewer than N_h disks is a hole) count fluctuations around N_h flag about 40 % of the columns at every Λ from CP on (holes fraction in the phase table), so the mean hole fraction does not separate the phases; the large black domains of the patterns and the longest lifetimes do: near Λ_CL a hole opens and closes within the run, above it one hole persists for thousands of τ. At the largest Λ the bed is so dilute that most columns hold fewer than N_h disks, the holes merge into one and the longest lifetime grows again: there the criterion no longer tells holes from the gas.\n\n",
     );
 
     // Size study.
