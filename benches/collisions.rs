@@ -12,53 +12,14 @@
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use edisks::engine::{
-    BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene, Simulation,
-    StartSpec, TopSpec, build,
-};
+use edisks::engine::{Limits, Scene, Simulation, build};
 
 fn column(lambda: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(200.0),
-            height: None,
-            n: None,
-            layers: Some(20.0),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec {
-            restitution: 0.9,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
+    Scene::paper(lambda)
 }
 
 fn elastic_box(n: usize) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Periodic,
-            width: None,
-            height: None,
-            n: Some(n),
-            layers: None,
-            packing_fraction: Some(0.5),
-            floor: FloorSpec::default(),
-            top: TopSpec::Open,
-        },
-        gravity: None,
-        collisions: CollisionSpec::default(),
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
+    Scene::periodic(n, 0.5, 1.0)
 }
 
 /// Builds `scene` and relaxes it for `cpp` collisions per particle.

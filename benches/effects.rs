@@ -20,8 +20,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use edisks::engine::{
-    BoxKind, BoxSpec, Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, Observer, RunSpec,
-    Scene, Simulation, StartSpec, TopSpec, build, restore,
+    Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, Observer, Scene, Simulation,
+    TopSpec, build, restore,
 };
 use edisks::observables::{Observables, ObservablesSpec, SamplesOnly};
 
@@ -29,25 +29,15 @@ use edisks::observables::{Observables, ObservablesSpec, SamplesOnly};
 const PER: u64 = 100_000;
 
 fn column(lambda: Option<f64>, r: f64, tc: Option<f64>, floor: FloorSpec, top: TopSpec) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(200.0),
-            height: None,
-            n: None,
-            layers: Some(20.0),
-            packing_fraction: None,
-            floor,
-            top,
-        },
-        gravity: lambda.map(|l| GravitySpec {
-            g: None,
-            lambda: Some(l),
-        }),
-        collisions: CollisionSpec { restitution: r, tc },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
+    let mut s = Scene::paper(250.0);
+    s.domain.floor = floor;
+    s.domain.top = top;
+    s.gravity = lambda.map(|l| GravitySpec {
+        g: None,
+        lambda: Some(l),
+    });
+    s.collisions = CollisionSpec { restitution: r, tc };
+    s
 }
 
 fn thermal() -> FloorSpec {

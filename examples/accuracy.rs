@@ -19,10 +19,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use edisks::engine::{
-    BoxKind, BoxSpec, Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, RunSpec, Scene,
-    Simulation, StartSpec, TopSpec, build,
-};
+use edisks::engine::{Checkpoint, Limits, Scene, Simulation, build};
 use edisks::observables::{Estimate, Observables, ObservablesSpec};
 
 const N: f64 = 4000.0;
@@ -34,28 +31,7 @@ const QUANTITIES: [(&str, &str); 4] = [
 ];
 
 fn scene(lambda: f64) -> Scene {
-    Scene {
-        domain: BoxSpec {
-            kind: BoxKind::Column,
-            width: Some(200.0),
-            height: None,
-            n: None,
-            layers: Some(20.0),
-            packing_fraction: None,
-            floor: FloorSpec::Thermal { temperature: 1.0 },
-            top: TopSpec::Open,
-        },
-        gravity: Some(GravitySpec {
-            g: None,
-            lambda: Some(lambda),
-        }),
-        collisions: CollisionSpec {
-            restitution: 0.9,
-            tc: None,
-        },
-        start: StartSpec::default(),
-        run: RunSpec::default(),
-    }
+    Scene::paper(lambda)
 }
 
 /// The measurements of this study: scalars, profiles (A_max, f(H_fmax)) and

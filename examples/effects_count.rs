@@ -8,18 +8,20 @@
 //! `effects_count list`: the case names.
 
 use edisks::engine::{
-    Checkpoint, FloorSpec, Limits, Observer, Scene, Simulation, TopSpec, build, restore,
+    Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, Observer, Scene, Simulation,
+    TopSpec, build, restore,
 };
 use edisks::observables::{Observables, ObservablesSpec, SamplesOnly};
 
 fn column(lambda: Option<f64>, r: f64, tc: Option<f64>, floor: FloorSpec, top: TopSpec) -> Scene {
-    let mut s = Scene::column(200.0, 20.0, lambda.unwrap_or(1.0), r);
-    if lambda.is_none() {
-        s.gravity = None;
-    }
-    s.collisions.tc = tc;
+    let mut s = Scene::paper(250.0);
     s.domain.floor = floor;
     s.domain.top = top;
+    s.gravity = lambda.map(|l| GravitySpec {
+        g: None,
+        lambda: Some(l),
+    });
+    s.collisions = CollisionSpec { restitution: r, tc };
     s
 }
 

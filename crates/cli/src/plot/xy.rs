@@ -85,6 +85,11 @@ pub struct XyPanel {
     pub legend_left: bool,
 }
 
+/// `r` contains `v`, ends included (a reference line may end on the frame).
+fn inside(r: &std::ops::Range<f64>, v: f64) -> bool {
+    v >= r.start.min(r.end) && v <= r.end.max(r.start)
+}
+
 /// Short tick labels: 0.004, 25, 1e+04.
 pub fn tick(v: f64) -> String {
     let a = v.abs();
@@ -229,7 +234,7 @@ impl XyPanel {
                 let clipped: Vec<(f64, f64)> = pts
                     .iter()
                     .map(|p| (p.0, p.1))
-                    .filter(|p| xr.contains(&p.0) && yr.contains(&p.1))
+                    .filter(|p| inside(&xr, p.0) && inside(&yr, p.1))
                     .collect();
                 c.draw_series(LineSeries::new(clipped, col.stroke_width(width)))
                     .map_err(pe)?;
