@@ -174,6 +174,12 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     // Fig. 5: f(H_fmax) with lines at 3 and 6.
     let f = column(data, "flatness_max");
     if !f.is_empty() {
+        // From 0, so that the reference lines at 3 and 6 are in view.
+        let top = f
+            .iter()
+            .map(|p| p.1 + if p.2.is_finite() { p.2 } else { 0.0 })
+            .fold(6.0, f64::max)
+            * 1.08;
         let mut p = xy(
             "Fig. 5: flatness f(H_fmax)",
             "f(H_fmax) = <v_x⁴>/<v_x²>²",
@@ -185,6 +191,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
             ],
         );
         p.x_range = Some(span);
+        p.y_range = Some((0.0, top));
         out.push(figure("fig05-flatness", vec![p], 1));
     }
 
