@@ -20,25 +20,16 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use edisks::engine::{
-    Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, Observer, Scene, Simulation,
-    TopSpec, build, restore,
+    Checkpoint, FloorSpec, Limits, Observer, Scene, Simulation, TopSpec, build, restore,
 };
 use edisks::observables::{Observables, ObservablesSpec, SamplesOnly};
 
 /// Events per timed iteration.
-const PER: u64 = 100_000;
+#[path = "common/effect_scenes.rs"]
+mod effect_scenes;
+use effect_scenes::column;
 
-fn column(lambda: Option<f64>, r: f64, tc: Option<f64>, floor: FloorSpec, top: TopSpec) -> Scene {
-    let mut s = Scene::paper(250.0);
-    s.domain.floor = floor;
-    s.domain.top = top;
-    s.gravity = lambda.map(|l| GravitySpec {
-        g: None,
-        lambda: Some(l),
-    });
-    s.collisions = CollisionSpec { restitution: r, tc };
-    s
-}
+const PER: u64 = 100_000;
 
 fn thermal() -> FloorSpec {
     FloorSpec::Thermal { temperature: 1.0 }
@@ -168,22 +159,6 @@ fn tc_guard(c: &mut Criterion) {
     );
 }
 
-/// A spec with every measurement off.
-fn nothing() -> ObservablesSpec {
-    let mut s = ObservablesSpec::default();
-    s.profiles.enabled = false;
-    s.vx_pdf.enabled = false;
-    s.fit.enabled = false;
-    s.velocity_correlation.enabled = false;
-    s.events.enabled = false;
-    s.time_series.enabled = false;
-    s.surface = None;
-    s.holes = None;
-    s.displacement = None;
-    s.current = None;
-    s
-}
-
 fn observables(c: &mut Criterion) {
     let scene = paper(0.9, None);
     let ck = relaxed_state(&scene, 100.0);
@@ -193,9 +168,9 @@ fn observables(c: &mut Criterion) {
         sim.start_observing(1.0);
         time_events(&mut g, BenchmarkId::from_parameter("unit"), sim.as_mut());
     }
-    let mut cases: Vec<(&str, ObservablesSpec)> = vec![("none", nothing())];
+    let mut cases: Vec<(&str, ObservablesSpec)> = vec![("none", ObservablesSpec::nothing())];
     let with = |f: fn(&mut ObservablesSpec)| {
-        let mut s = nothing();
+        let mut s = ObservablesSpec::nothing();
         f(&mut s);
         s
     };

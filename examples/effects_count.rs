@@ -8,22 +8,13 @@
 //! `effects_count list`: the case names.
 
 use edisks::engine::{
-    Checkpoint, CollisionSpec, FloorSpec, GravitySpec, Limits, Observer, Scene, Simulation,
-    TopSpec, build, restore,
+    Checkpoint, FloorSpec, Limits, Observer, Scene, Simulation, TopSpec, build, restore,
 };
 use edisks::observables::{Observables, ObservablesSpec, SamplesOnly};
 
-fn column(lambda: Option<f64>, r: f64, tc: Option<f64>, floor: FloorSpec, top: TopSpec) -> Scene {
-    let mut s = Scene::paper(250.0);
-    s.domain.floor = floor;
-    s.domain.top = top;
-    s.gravity = lambda.map(|l| GravitySpec {
-        g: None,
-        lambda: Some(l),
-    });
-    s.collisions = CollisionSpec { restitution: r, tc };
-    s
-}
+#[path = "../benches/common/effect_scenes.rs"]
+mod effect_scenes;
+use effect_scenes::column;
 
 /// (scene name, scene) for every scene the cases use.
 fn scenes() -> Vec<(&'static str, Scene)> {
@@ -66,32 +57,16 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     ]
 }
 
-/// A spec with every measurement off.
-fn nothing() -> ObservablesSpec {
-    let mut s = ObservablesSpec::default();
-    s.profiles.enabled = false;
-    s.vx_pdf.enabled = false;
-    s.fit.enabled = false;
-    s.velocity_correlation.enabled = false;
-    s.events.enabled = false;
-    s.time_series.enabled = false;
-    s.surface = None;
-    s.holes = None;
-    s.displacement = None;
-    s.current = None;
-    s
-}
-
 /// Observable cases on the paper scene: name and spec (None: `()`).
 fn observable_cases() -> Vec<(&'static str, Option<ObservablesSpec>)> {
     let with = |f: fn(&mut ObservablesSpec)| {
-        let mut s = nothing();
+        let mut s = ObservablesSpec::nothing();
         f(&mut s);
         Some(s)
     };
     vec![
         ("obs_unit", None),
-        ("obs_none", Some(nothing())),
+        ("obs_none", Some(ObservablesSpec::nothing())),
         ("obs_profiles", with(|s| s.profiles.enabled = true)),
         ("obs_vx_pdf", with(|s| s.vx_pdf.enabled = true)),
         (

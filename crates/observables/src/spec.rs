@@ -251,6 +251,23 @@ fn heights(key: &str, hs: &[f64]) -> Result<(), ObservablesError> {
 }
 
 impl ObservablesSpec {
+    /// A spec that measures nothing but the always-on scalars (every
+    /// optional measurement off): the baseline for cost comparisons.
+    pub fn nothing() -> Self {
+        let mut s = ObservablesSpec::default();
+        s.profiles.enabled = false;
+        s.vx_pdf.enabled = false;
+        s.fit.enabled = false;
+        s.velocity_correlation.enabled = false;
+        s.events.enabled = false;
+        s.time_series.enabled = false;
+        s.surface = None;
+        s.holes = None;
+        s.displacement = None;
+        s.current = None;
+        s
+    }
+
     /// Checks every value against its range for the system `info`.
     pub fn validate(&self, info: &SystemInfo) -> Result<(), ObservablesError> {
         positive("layer_thickness", self.layer_thickness)?;
