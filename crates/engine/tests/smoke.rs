@@ -1,6 +1,6 @@
 //! End-to-end checks of the engine on small systems.
 
-use edisks_engine::{Limits, Scene, build};
+use edisks_engine::{Limits, Scene, Simulation, build};
 
 fn elastic_box(n: usize, phi: f64) -> Scene {
     Scene::periodic(n, phi, 1.0)
@@ -10,42 +10,9 @@ fn column(nw: f64, nh: f64, lambda: f64, r: f64) -> Scene {
     Scene::column(nw, nh, lambda, r)
 }
 
-#[test]
-fn elastic_box_conserves_energy_and_never_overlaps() {
-    let scene = elastic_box(400, 0.5);
-    let mut sim = build(&scene, None, ()).unwrap();
-    for _ in 0..10 {
-        sim.advance(Limits {
-            max_events: 50_000,
-            ..Limits::default()
-        })
-        .unwrap();
-        let a = sim.audit();
-        assert!(a.all_finite);
-        assert!(
-            a.min_pair_distance > 1.0 - 1e-9,
-            "overlap: {}",
-            a.min_pair_distance
-        );
-        assert!(
-            a.energy_ledger_error < 1e-12,
-            "energy error {}",
-            a.energy_ledger_error
-        );
-        assert!(
-            a.momentum_ledger_error < 1e-12,
-            "momentum error {}",
-            a.momentum_ledger_error
-        );
-    }
-    let c = sim.counters();
-    assert!(c.collisions > 100_000, "{c:?}");
-}
-
-#[test]
-fn ihshg_column_ledgers_close() {
-    let scene = column(20.0, 10.0, 50.0, 0.9);
-    let mut sim = build(&scene, None, ()).unwrap();
+/// Runs ten chunks of 50,000 events, auditing after each: no overlap, no
+/// disk inside the floor, finite values, ledgers within `ledger_tol`.
+fn run_audited(sim: &mut dyn Simulation<()>, ledger_tol: f64) {
     for _ in 0..10 {
         sim.advance(Limits {
             max_events: 50_000,
@@ -65,16 +32,30 @@ fn ihshg_column_ledgers_close() {
             a.floor_penetration
         );
         assert!(
-            a.energy_ledger_error < 1e-9,
+            a.energy_ledger_error < ledger_tol,
             "energy error {}",
             a.energy_ledger_error
         );
         assert!(
-            a.momentum_ledger_error < 1e-9,
+            a.momentum_ledger_error < ledger_tol,
             "momentum error {}",
             a.momentum_ledger_error
         );
     }
+}
+
+#[test]
+fn elastic_box_conserves_energy_and_never_overlaps() {
+    let mut sim = build(&elastic_box(400, 0.5), None, ()).unwrap();
+    run_audited(sim.as_mut(), 1e-12);
+    let c = sim.counters();
+    assert!(c.collisions > 100_000, "{c:?}");
+}
+
+#[test]
+fn ihshg_column_ledgers_close() {
+    let mut sim = build(&column(20.0, 10.0, 50.0, 0.9), None, ()).unwrap();
+    run_audited(sim.as_mut(), 1e-9);
     let c = sim.counters();
     println!("{c:?} t = {}", sim.time());
     assert!(c.floor_hits > 0 && c.collisions > 0);
