@@ -3,19 +3,23 @@
 //! structure factor (see [`crate::structure_factor`]).
 //!
 //! The paper does not define `h`. Our reading (DESIGN.md sec. 2): per
-//! column, the height where the column's area fraction first falls below
-//! half of the packing fraction of the bed. Per sample the box is cut into
-//! `N_gx` columns of width `L_x / N_gx` (centres `x_i = (L_x/N_gx)/2 +
-//! (i-1) L_x/N_gx` as in the paper) and layers of thickness `layer` from the
-//! floor; each cell gets the exact area of every disk inside it (circle-
-//! rectangle intersection, periodic in x), divided by the cell area. With a
-//! threshold `theta = ratio * A_ref`, a column's surface is found by
-//! scanning up from its first layer with `A >= theta` to the first layer
-//! with `A < theta`, and interpolating linearly between the two layer
-//! centres. Starting from the first dense layer (not from the floor) skips
-//! the dilute, bath-heated region under the bed (region (i) of the paper).
-//! A column with no layer reaching `theta` has no condensed layer: `h = 0`.
-//! A surface above the top of the grid reads as the top (`max_height`).
+//! column, the height where the column's area fraction, coming down from
+//! above, first reaches half of the packing fraction of the bed. Per sample
+//! the box is cut into `N_gx` columns of width `L_x / N_gx` (centres `x_i =
+//! (L_x/N_gx)/2 + (i-1) L_x/N_gx` as in the paper) and layers of thickness
+//! `layer` from the floor; each cell gets the exact area of every disk
+//! inside it (circle-rectangle intersection, periodic in x), divided by the
+//! cell area, and is then averaged over `smoothing` neighbouring columns.
+//! With a threshold `theta = ratio * A_ref`, a column's surface is its
+//! highest layer with `A >= theta`, interpolated linearly towards the layer
+//! above it. The scan runs down from the top because the bed is loose near
+//! the floor (region (i) of the paper, A rising from ~0.1 at the floor to
+//! A_max over ~15 layers at Lambda = 100): a scan up from the floor stops
+//! at the first loose cell inside the bed and read a 22-layer bed as 7.5 d
+//! thick with an rms of 8 d. The horizontal average keeps single fliers
+//! above the bed (one disk fills 0.785 of a `d x d` cell) from reading as
+//! surface. A column with no layer reaching `theta` has `h = 0`; a surface
+//! above the top of the grid reads as the top (`max_height`).
 //!
 //! The reference `A_ref` (option `reference`):
 //! - `profile_max` (default): the maximum over layers of the horizontally
@@ -66,6 +70,9 @@ pub struct SurfaceSpec {
     pub reference_fraction: f64,
     /// `theta = ratio * A_ref` (the paper's reading: one half).
     pub ratio: f64,
+    /// Cells are averaged over this many neighbouring columns (odd, >= 1;
+    /// 1: no averaging) before the threshold is applied.
+    pub smoothing: usize,
     /// Use every `stride`-th sample of the grid.
     pub stride: u64,
     /// At most this many samples are stored in the pattern (the first ones);
@@ -84,6 +91,7 @@ impl Default for SurfaceSpec {
             reference: SurfaceReference::ProfileMax,
             reference_fraction: 0.8,
             ratio: 0.5,
+            smoothing: 3,
             stride: 1,
             max_samples: 4096,
             structure_factor: StructureFactorSpec::default(),
@@ -115,6 +123,13 @@ impl SurfaceSpec {
         if !(self.ratio > 0.0 && self.ratio < 1.0) {
             return Err(out_of_range(key("ratio"), self.ratio, "in (0, 1)"));
         }
+        if self.smoothing.is_multiple_of(2) {
+            return Err(out_of_range(
+                key("smoothing"),
+                self.smoothing,
+                "an odd integer >= 1",
+            ));
+        }
         if self.stride == 0 {
             return Err(out_of_range(key("stride"), 0, ">= 1"));
         }
@@ -136,6 +151,7 @@ pub struct Surface {
     reference: SurfaceReference,
     reference_fraction: f64,
     ratio: f64,
+    smoothing: usize,
     stride: u64,
     max_samples: usize,
     spectrum: StructureFactorSpec,
@@ -155,6 +171,9 @@ pub struct Surface {
     /// Per-sample work space: area fraction of each cell, column-major.
     #[serde(skip)]
     cells: Vec<f64>,
+    /// Per-sample work space: one column averaged over its neighbours.
+    #[serde(skip)]
+    smoothed: Vec<f64>,
     /// Per-sample work space: the heights of one sample.
     #[serde(skip)]
     row: Vec<f64>,
@@ -180,6 +199,7 @@ impl Surface {
             reference: spec.reference,
             reference_fraction: spec.reference_fraction,
             ratio: spec.ratio,
+            smoothing: spec.smoothing.min(n_x.saturating_sub(1) | 1),
             stride: spec.stride.max(1),
             max_samples: spec.max_samples,
             spectrum: spec.structure_factor.clone(),
@@ -192,6 +212,7 @@ impl Surface {
             mean: SeriesMean::new(),
             roughness2: SeriesMean::new(),
             cells: Vec::new(),
+            smoothed: Vec::new(),
             row: Vec::new(),
         }
     }
@@ -321,8 +342,19 @@ impl Accumulator for Surface {
             self.profile_sum.iter().fold(0.0_f64, |a, &b| a.max(b)) / self.used as f64;
         self.row.clear();
         let mut theta = 0.0;
+        let half = (self.smoothing / 2) as i64;
+        let inv_w = 1.0 / self.smoothing as f64;
+        self.smoothed.resize(n_layers, 0.0);
         for i in 0..n_x {
-            let col = &self.cells[i * n_layers..(i + 1) * n_layers];
+            self.smoothed.fill(0.0);
+            for k in -half..=half {
+                let c = (i as i64 + k).rem_euclid(n_x as i64) as usize;
+                let col = &self.cells[c * n_layers..(c + 1) * n_layers];
+                for (s, &a) in self.smoothed.iter_mut().zip(col) {
+                    *s += a * inv_w;
+                }
+            }
+            let col = &self.smoothed;
             theta = self.ratio
                 * match self.reference {
                     SurfaceReference::ProfileMax => profile_max,
@@ -415,16 +447,16 @@ impl Accumulator for Surface {
 }
 
 /// The surface of one column of area fractions `col` (layers of thickness
-/// `layer` from the floor) for threshold `theta`.
+/// `layer` from the floor) for threshold `theta`: the highest layer at or
+/// above `theta`, interpolated between its centre and the centre above.
 fn column_height(col: &[f64], theta: f64, layer: f64) -> f64 {
-    let Some(start) = col.iter().position(|&a| a > 0.0 && a >= theta) else {
+    let Some(j) = col.iter().rposition(|&a| a > 0.0 && a >= theta) else {
         return 0.0;
     };
-    match col[start..].iter().position(|&a| a < theta) {
-        Some(off) => {
-            let j = start + off; // first layer below theta; j - 1 is at or above
-            let (above, below) = (col[j - 1], col[j]);
-            (j as f64 - 0.5 + (above - theta) / (above - below)) * layer
+    match col.get(j + 1) {
+        Some(&below) => {
+            let above = col[j];
+            (j as f64 + 0.5 + (above - theta) / (above - below)) * layer
         }
         None => col.len() as f64 * layer,
     }
@@ -472,5 +504,13 @@ mod tests {
         let h = column_height(&[0.2, 0.8, 0.8, 0.8, 0.0, 0.0], 0.4, 1.0);
         assert!((h - 4.0).abs() < 1e-12, "{h}");
         assert_eq!(column_height(&[0.9, 0.9], 0.4, 2.0), 4.0);
+    }
+
+    #[test]
+    fn loose_cell_inside_the_bed_is_not_the_surface() {
+        // Regression: the scan up from the floor stopped at the first loose
+        // cell inside the bed (here layer 2), reading a 6-layer bed as 2.5.
+        let h = column_height(&[0.2, 0.8, 0.3, 0.8, 0.8, 0.8, 0.0, 0.0], 0.4, 1.0);
+        assert!((h - 6.0).abs() < 1e-12, "{h}");
     }
 }

@@ -160,7 +160,12 @@ fn surface_of_a_moving_wave_of_stacks() {
     // the surface reads each column's height exactly and S finds the wave.
     let (n_x, n_t, dt, m0, l0) = (32usize, 64usize, 1.5, 2usize, 5usize);
     let info = system(12 * n_x, n_x as f64);
-    let mut surf = Surface::new(&SurfaceSpec::default(), &info);
+    // Each column read alone (no averaging over neighbours).
+    let spec = SurfaceSpec {
+        smoothing: 1,
+        ..SurfaceSpec::default()
+    };
+    let mut surf = Surface::new(&spec, &info);
     let (k0, w0) = (
         2.0 * PI * m0 as f64 / n_x as f64,
         2.0 * PI * l0 as f64 / (n_t as f64 * dt),
@@ -255,13 +260,43 @@ fn flat_bed_height_within_one_layer() {
         assert!(worst < 0.5, "{reference:?}: worst |h - top| = {worst}");
         assert!(rms > 0.0 && rms < 0.5, "{reference:?}: rms = {rms}");
     }
-    // Square stacks: the surface is exactly the stack height.
+    // Square stacks, each column read alone: exactly the stack height.
     let hs = [5, 7, 7, 6, 5, 5, 8, 9];
     let info = system(hs.iter().sum(), hs.len() as f64);
-    let mut surf = Surface::new(&SurfaceSpec::default(), &info);
+    let spec = SurfaceSpec {
+        smoothing: 1,
+        ..SurfaceSpec::default()
+    };
+    let mut surf = Surface::new(&spec, &info);
     feed_still(&mut surf, &info, 0.0, 0, &stacks(&hs));
     for (h, &n) in surf.heights().iter().zip(&hs) {
         assert!((h - n as f64).abs() < 1e-12, "{h} vs {n}");
+    }
+}
+
+#[test]
+fn lone_flier_above_the_bed_is_not_the_surface() {
+    // A flat stack bed 6 high on 16 columns and one disk flying at y = 12.5
+    // over column 7: read alone, that column's surface jumps to the flier
+    // (a disk fills 0.785 of its d x d cell); averaged over 3 columns the
+    // flier's cell holds 0.26 < theta = 0.39 and every column reads 6.
+    let mut disks = stacks(&[6; 16]);
+    disks.push(Vec2::new(7.5, 12.5));
+    let info = system(disks.len(), 16.0);
+    for (smoothing, flier_column) in [(1, 13.0), (3, 6.0)] {
+        let spec = SurfaceSpec {
+            smoothing,
+            ..SurfaceSpec::default()
+        };
+        let mut surf = Surface::new(&spec, &info);
+        feed_still(&mut surf, &info, 0.0, 0, &disks);
+        for (i, h) in surf.heights().iter().enumerate() {
+            let expect = if i == 7 { flier_column } else { 6.0 };
+            assert!(
+                (h - expect).abs() < 1e-12,
+                "smoothing {smoothing}, column {i}: {h}"
+            );
+        }
     }
 }
 
