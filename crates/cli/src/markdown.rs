@@ -720,7 +720,7 @@ pub fn report(
         pm(at(data, 188.7, "surface_height_rms"))
     );
     o.push_str(
-        "*Caveat*: h(x, t) is the observables crate's reading (per column of width d, where the column's area fraction first falls below half of A_max; docs/observables.md). In a column of width d this is noisy from sample to sample (the pattern is drawn as a running mean over 11 columns), and S(k, ω) is computed from the unsmoothed field, so its peak is a weak signal over a white background.\n\n",
+        "*Caveat*: the paper does not define h(x, t); ours is the observables crate's reading (per column of width d, cells averaged over 3 columns, the highest layer whose area fraction reaches half of A_max; docs/observables.md). S(k, ω) is computed from that field as drawn.\n\n",
     );
 
     // Fig. 15

@@ -340,10 +340,6 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 250) else {
             continue;
         };
-        // A column of width d holds a disk or two per layer, so h of one
-        // column in one sample is noisy; a running mean over 11 columns
-        // (periodic) shows the waves.
-        p.values = smooth_x(&p.values, p.nx, 5);
         // Colour range: the central 96 % of the heights shown.
         let mut vs: Vec<f64> = p.values.iter().copied().filter(|v| v.is_finite()).collect();
         vs.sort_by(f64::total_cmp);
@@ -353,33 +349,12 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let (a, b) = (vs[vs.len() / 50], vs[vs.len() - 1 - vs.len() / 50]);
         p.range = (a, b);
         p.title = format!(
-            "Fig. 14: {}, h(x, t) (mean over 11 d): {a:.1} d (dark) to {b:.1} d (bright)",
+            "Fig. 14: {}, h: {a:.1} d (dark) to {b:.1} d (bright)",
             lam(l)
         );
         panels.push(Panel::Heat(p));
     }
     (!panels.is_empty()).then(|| fig("fig14-surface-pattern", panels, 3, (640, 640)))
-}
-
-/// Periodic running mean over 2 half + 1 columns of each row.
-fn smooth_x(v: &[f64], nx: usize, half: usize) -> Vec<f64> {
-    let mut out = vec![f64::NAN; v.len()];
-    for (row, chunk) in v.chunks(nx).enumerate() {
-        for i in 0..nx {
-            let (mut s, mut c) = (0.0, 0.0);
-            for k in 0..=2 * half {
-                let x = chunk[(i + nx + k - half) % nx];
-                if x.is_finite() {
-                    s += x;
-                    c += 1.0;
-                }
-            }
-            if c > 0.0 {
-                out[row * nx + i] = s / c;
-            }
-        }
-    }
-    out
 }
 
 /// The hole patterns of `lambdas` (Figs. 15 and 17).
