@@ -100,10 +100,11 @@ pub struct ReportArgs {
     /// PNG figures only.
     #[arg(long)]
     no_svg: bool,
-    /// A size-study sweep folder (N_w = 400, scenes/sweeps/paper-size.toml)
-    /// for Figs. 16 and 17.
+    /// A size-study sweep folder (N_w = 400 or 1000,
+    /// scenes/sweeps/paper-size.toml) for Figs. 16 and 17; repeat for
+    /// several sizes.
     #[arg(long, value_name = "DIR")]
-    size: Option<PathBuf>,
+    size: Vec<PathBuf>,
 }
 
 /// `edisks plot`.

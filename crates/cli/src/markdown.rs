@@ -361,7 +361,7 @@ fn groups_in<'a>(data: &'a SweepData, ph: &Phases, phase: Phase) -> Vec<&'a Grou
 
 /// The report.
 pub fn report(
-    size: Option<&SweepData>,
+    sizes: &[SweepData],
     data: &SweepData,
     ph: &Phases,
     figs: &[Figure],
@@ -750,47 +750,60 @@ pub fn report(
     );
 
     // Size study.
-    let _ = writeln!(o, "### Figs. 16 and 17: size dependence (N_w = 400)\n");
+    let _ = writeln!(o, "### Figs. 16 and 17: size dependence\n");
     o.push_str(&quote("f_250_400"));
-    match size {
-        None => {
-            let _ = writeln!(
-                o,
-                "Not run in this study (N = {} only): the sweep file scenes/sweeps/paper-size.toml runs N_w = 400 at Λ = 200, 250, 333.3, 454.5, 588.2 and 833.3; `edisks report DIR --size runs/paper-size` adds its figures and numbers here.\n",
-                data.manifest.n
-            );
-        }
-        Some(sz) => {
-            let (w, w0) = (sz.width(), data.width());
-            image(&mut o, figs, md, fig_dir, "fig16-size-pdf", "size pdf");
-            image(
-                &mut o,
-                figs,
-                md,
-                fig_dir,
-                "fig17-hole-pattern-400",
-                "holes 400",
-            );
-            let (relax, prod, _) = run_params(sz);
-            let f4 = at(sz, 250.0, "flatness_max");
-            let _ = writeln!(
-                o,
-                "Size study: N = {}, N_w = {:.0}, {} values, relaxation {relax:.0} and production {prod:.0} collisions per particle (the paper: 30,000). f(H_fmax) at 250: {} (N_w = {w:.0}) against the paper's 23.0 at N_w = 400: {}; N_w = {w0:.0}: {}. A_max at 250: {} (N_w = {w:.0}), {} (N_w = {w0:.0}); the paper finds A_max and μ independent of N_w. Longest hole lifetimes at N_w = {w:.0}: {}.\n",
-                sz.manifest.n,
-                sz.width(),
-                sz.groups.len(),
-                pm(f4),
-                verdict(f4, 23.0, 0.1),
-                pm(at(data, 250.0, "flatness_max")),
-                pm(at(sz, 250.0, "a_max")),
-                pm(at(data, 250.0, "a_max")),
-                sz.groups
-                    .iter()
-                    .map(|g| format!("{:.0} τ ({:.1})", g.get("hole_lifetime_max").mean, g.lambda))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
+    if sizes.is_empty() {
+        let _ = writeln!(
+            o,
+            "Not run in this study (N = {} only): the sweep file scenes/sweeps/paper-size.toml runs N_w = 400 at Λ = 200, 250, 333.3, 454.5, 588.2 and 833.3; `edisks report DIR --size runs/paper-size` adds its figures and numbers here.\n",
+            data.manifest.n
+        );
+    } else {
+        image(&mut o, figs, md, fig_dir, "fig16-size-pdf", "size pdf");
+    }
+    let w0 = data.width();
+    for sz in sizes {
+        let w = sz.width();
+        image(
+            &mut o,
+            figs,
+            md,
+            fig_dir,
+            &format!("fig17-hole-pattern-{w:.0}"),
+            &format!("holes {w:.0}"),
+        );
+        let (relax, prod, _) = run_params(sz);
+        let f4 = at(sz, 250.0, "flatness_max");
+        // The paper's number at N_w = 400 only; other sizes are compared
+        // with N_w = 200 (f grows with N_w, Sec. IV.A).
+        let against = if (w - 400.0).abs() < 0.5 {
+            format!(
+                "against the paper's 23.0 at N_w = 400: {}",
+                verdict(f4, 23.0, 0.1)
+            )
+        } else {
+            "(the paper gives no number at this size; it finds f larger for larger N_w)".into()
+        };
+        let _ = writeln!(
+            o,
+            "Size study N_w = {w:.0}: N = {}, {} values, relaxation {relax:.0} and production {prod:.0} collisions per particle (the paper: 30,000 at N_w = 400, 10,000 at N_w = 1000). f(H_fmax) at 250: {} {against}; N_w = {w0:.0}: {}. A_max at 250: {} (N_w = {w:.0}), {} (N_w = {w0:.0}); the paper finds A_max and μ independent of N_w. Holes per sample (mean) and longest hole lifetime at N_w = {w:.0}: {}.\n",
+            sz.manifest.n,
+            sz.groups.len(),
+            pm(f4),
+            pm(at(data, 250.0, "flatness_max")),
+            pm(at(sz, 250.0, "a_max")),
+            pm(at(data, 250.0, "a_max")),
+            sz.groups
+                .iter()
+                .map(|g| format!(
+                    "{:.2}, {:.0} τ ({:.1})",
+                    g.get("holes_count_mean").mean,
+                    g.get("hole_lifetime_max").mean,
+                    g.lambda
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
     }
 
     // All points.

@@ -27,8 +27,8 @@ pub struct ReportOptions {
     pub no_svg: bool,
     /// The command line, for the report's header.
     pub command: String,
-    /// A size-study sweep (N_w = 400) for Figs. 16 and 17.
-    pub size: Option<PathBuf>,
+    /// Size-study sweeps (N_w = 400, 1000) for Figs. 16 and 17.
+    pub size: Vec<PathBuf>,
 }
 
 /// The figure folder for `dir`.
@@ -42,23 +42,23 @@ pub fn report(dir: &Path, opts: &ReportOptions) -> Result<String> {
     let phases = phases::classify(&data);
     let csv = sweep_csv(&data, &phases);
     write_atomic(&dir.join("sweep.csv"), csv.as_bytes())?;
-    let size = match &opts.size {
-        Some(s) => Some(points_data::load(s)?),
-        None => None,
-    };
+    let mut sizes = opts
+        .size
+        .iter()
+        .map(|s| points_data::load(s))
+        .collect::<Result<Vec<_>>>()?;
+    sizes.sort_by(|a, b| a.width().total_cmp(&b.width()));
     let mut figs = Vec::new();
     if !opts.no_figures {
         figs = draw(&data, &phases, &figure_dir(dir, opts), !opts.no_svg)?;
-        if let Some(size) = &size {
-            for f in crate::plot::size_figs::size_figures(&data, size) {
-                f.save(&figure_dir(dir, opts), !opts.no_svg)?;
-                figs.push(f);
-            }
+        for f in crate::plot::size_figs::size_figures(&data, &sizes) {
+            f.save(&figure_dir(dir, opts), !opts.no_svg)?;
+            figs.push(f);
         }
     }
     if let Some(md) = &opts.markdown {
         let text = crate::markdown::report(
-            size.as_ref(),
+            &sizes,
             &data,
             &phases,
             &figs,

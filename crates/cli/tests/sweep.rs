@@ -314,3 +314,45 @@ fn bad_sweeps_are_refused_before_anything_runs() {
     let r = edisks_cmd(&dir, &["report", "nowhere"]).output().unwrap();
     assert_eq!(r.status.code(), Some(2));
 }
+
+#[test]
+fn every_shipped_sweep_file_plans() {
+    // A typo in a shipped sweep's `set` list is found only when a point is
+    // resolved; the dry run resolves every point of every sweep file.
+    let dir = scratch("sweep-shipped");
+    let mut planned = 0;
+    for e in std::fs::read_dir(scenes_dir().join("sweeps")).unwrap() {
+        let path = e.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        if !text.contains("[sweep]") {
+            continue; // a base scene (paper-base.toml)
+        }
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
+        let r = edisks_cmd(
+            &dir,
+            &[
+                "sweep",
+                path.to_str().unwrap(),
+                "--out",
+                &stem,
+                "--dry-run",
+                "-q",
+            ],
+        )
+        .output()
+        .unwrap();
+        assert!(
+            r.status.success(),
+            "{stem}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        assert!(
+            !manifest(&dir.join(&stem))["points"]
+                .as_array()
+                .unwrap()
+                .is_empty()
+        );
+        planned += 1;
+    }
+    assert!(planned >= 4, "found {planned} sweep files");
+}

@@ -1,6 +1,7 @@
 //! The size study (Sec. IV.A): Fig. 16, the v_x PDF at Lambda = 250 for
-//! N_w = 200 and 400 with the paper's fits (beta = 0.85 and 0.82), and
-//! Fig. 17, the hole patterns at N_w = 400.
+//! N_w = 200 and each larger size with the paper's fits (beta = 0.85 and
+//! 0.82) and its inset (flatness against p for both beta), and Fig. 17,
+//! the hole patterns of each larger size (the paper's at N_w = 400).
 
 use edisks_observables::TwoComponent;
 
@@ -10,11 +11,15 @@ use super::{Figure, Panel};
 use crate::points_data::SweepData;
 use crate::table::Table;
 
-/// Figs. 16 and 17 from the main sweep and the size sweep.
-pub fn size_figures(main: &SweepData, size: &SweepData) -> Vec<Figure> {
+/// Figs. 16 and 17 from the main sweep and the size sweeps (none: no
+/// figures).
+pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
     let mut out = Vec::new();
+    if sizes.is_empty() {
+        return out;
+    }
     let mut s = Vec::new();
-    for (i, d) in [main, size].into_iter().enumerate() {
+    for (i, d) in std::iter::once(main).chain(sizes).enumerate() {
         let Some(g) = d.at_lambda(250.0) else {
             continue;
         };
@@ -58,8 +63,15 @@ pub fn size_figures(main: &SweepData, size: &SweepData) -> Vec<Figure> {
         ));
     }
     if !s.is_empty() {
+        let widths: Vec<String> = std::iter::once(main)
+            .chain(sizes)
+            .map(|d| format!("{:.0}", d.width()))
+            .collect();
         let p = XyPanel {
-            title: "Fig. 16: Λ = 250, v_x PDF at H_Amax, N_w = 200 and 400".into(),
+            title: format!(
+                "Fig. 16: Λ = 250, v_x PDF at H_Amax, N_w = {}",
+                widths.join(", ")
+            ),
             x_label: "v_x / σ".into(),
             y_label: "σ · PDF".into(),
             y_log: true,
@@ -70,17 +82,41 @@ pub fn size_figures(main: &SweepData, size: &SweepData) -> Vec<Figure> {
         };
         out.push(Figure {
             name: "fig16-size-pdf".into(),
-            panels: vec![Panel::Xy(p)],
-            columns: 1,
+            panels: vec![Panel::Xy(p), Panel::Xy(flatness_inset())],
+            columns: 2,
             panel_size: (1000, 720),
             vector: true,
         });
     }
-    out.extend(hole_figure(
-        size,
-        "fig17-hole-pattern-400",
-        17,
-        &[200.0, 250.0, 333.3, 454.5, 588.2, 833.3],
-    ));
+    for size in sizes {
+        out.extend(hole_figure(
+            size,
+            &format!("fig17-hole-pattern-{:.0}", size.width()),
+            17,
+            &[200.0, 250.0, 333.3, 454.5, 588.2, 833.3],
+        ));
+    }
     out
+}
+
+/// The inset of Fig. 16: the two-component law's flatness against the
+/// weight p for the paper's beta = 0.85 and 0.82 (x0/sigma_G = 1.7).
+fn flatness_inset() -> XyPanel {
+    let series = [(0.85, 2), (0.82, 3)]
+        .into_iter()
+        .map(|(beta, col)| {
+            let pts: Vec<(f64, f64)> = (1..=100)
+                .map(|i| i as f64 / 100.0)
+                .map(|p| (p, edisks_observables::flatness(1.7, beta, p)))
+                .collect();
+            Series::xy(format!("β = {beta}"), Kind::Line, col, &pts)
+        })
+        .collect();
+    XyPanel {
+        title: "Fig. 16 inset: flatness of the two-component law, x0/σ_G = 1.7".into(),
+        x_label: "p".into(),
+        y_label: "f".into(),
+        series,
+        ..XyPanel::default()
+    }
 }
