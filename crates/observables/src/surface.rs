@@ -171,6 +171,9 @@ pub struct Surface {
     /// Per-sample work space: area fraction of each cell, column-major.
     #[serde(skip)]
     cells: Vec<f64>,
+    /// Per-disk work space: quadrant areas at the corners of its cells.
+    #[serde(skip)]
+    corners: Vec<f64>,
     /// Per-sample work space: one column averaged over its neighbours.
     #[serde(skip)]
     smoothed: Vec<f64>,
@@ -212,6 +215,7 @@ impl Surface {
             mean: SeriesMean::new(),
             roughness2: SeriesMean::new(),
             cells: Vec::new(),
+            corners: Vec::new(),
             smoothed: Vec::new(),
             row: Vec::new(),
         }
@@ -258,6 +262,7 @@ impl Surface {
         let lh = self.layer;
         let r = self.radius;
         let top = n_layers as f64 * lh;
+        let mut corners = std::mem::take(&mut self.corners);
         for p in snapshot.positions {
             if p.y - r >= top || p.y + r <= 0.0 {
                 continue;
@@ -266,22 +271,29 @@ impl Surface {
             let i1 = ((p.x + r) / cw).floor() as i64;
             let j0 = ((p.y - r) / lh).floor().max(0.0) as usize;
             let j1 = (((p.y + r) / lh).floor() as usize).min(n_layers - 1);
-            for i in i0..=i1 {
-                // Cell edges relative to the centre; the column index wraps.
-                let xa = i as f64 * cw - p.x;
-                let xb = xa + cw;
-                let col = i.rem_euclid(n_x as i64) as usize;
-                for j in j0..=j1 {
-                    let ya = j as f64 * lh - p.y;
-                    let yb = ya + lh;
-                    let a = quadrant_area(xb, yb, r)
-                        - quadrant_area(xa, yb, r)
-                        - quadrant_area(xb, ya, r)
-                        + quadrant_area(xa, ya, r);
-                    self.cells[col * n_layers + j] += a;
+            // Quadrant areas at the cell corners (relative to the centre),
+            // each shared by up to four cells: (ni + 1) (nj + 1) evaluations
+            // instead of 4 ni nj.
+            let (ni, nj) = ((i1 - i0 + 1) as usize, j1 - j0 + 1);
+            corners.clear();
+            for a in 0..=ni {
+                let u = (i0 + a as i64) as f64 * cw - p.x;
+                for b in 0..=nj {
+                    let v = (j0 + b) as f64 * lh - p.y;
+                    corners.push(quadrant_area(u, v, r));
+                }
+            }
+            let f = |a: usize, b: usize| corners[a * (nj + 1) + b];
+            for a in 0..ni {
+                // The column index wraps (periodic in x).
+                let col = (i0 + a as i64).rem_euclid(n_x as i64) as usize;
+                for b in 0..nj {
+                    let area = f(a + 1, b + 1) - f(a, b + 1) - f(a + 1, b) + f(a, b);
+                    self.cells[col * n_layers + j0 + b] += area;
                 }
             }
         }
+        self.corners = corners;
         let inv = 1.0 / (cw * lh);
         for c in &mut self.cells {
             *c *= inv;
@@ -467,6 +479,7 @@ mod tests {
     use std::f64::consts::PI;
 
     use super::*;
+    use edisks_geometry::Vec2;
 
     fn rect_area(x0: f64, x1: f64, y0: f64, y1: f64, r: f64) -> f64 {
         quadrant_area(x1, y1, r) - quadrant_area(x0, y1, r) - quadrant_area(x1, y0, r)
@@ -495,6 +508,70 @@ mod tests {
         let strip = 2.0 * (chord_primitive(0.25, r) - chord_primitive(-0.25, r));
         assert!((rect_area(-0.25, 0.25, -1.0, 1.0, r) - strip).abs() < 1e-14);
         assert!((rect_area(-1.0, 1.0, -0.25, 0.25, r) - strip).abs() < 1e-14);
+    }
+
+    #[test]
+    fn shared_corner_areas_equal_the_per_cell_areas() {
+        // fill_cells evaluates quadrant areas once per cell corner; the
+        // reference cuts every disk by every cell on its own (cells of
+        // 0.7 x 0.45, so a disk spans up to 3 x 4 cells, some across x = 0).
+        use crate::testutil::{rng, uniform_open};
+        let info = SystemInfo {
+            n: 60,
+            width: 14.0,
+            height: f64::INFINITY,
+            g: 0.01,
+            diameter: 1.0,
+            mass: 1.0,
+            periodic_y: false,
+        };
+        let spec = SurfaceSpec {
+            columns: Some(20),
+            layer: Some(0.45),
+            max_height: Some(9.0),
+            ..SurfaceSpec::default()
+        };
+        let mut surf = Surface::new(&spec, &info);
+        let mut g = rng(5);
+        let pos: Vec<Vec2> = (0..info.n)
+            .map(|_| {
+                Vec2::new(
+                    14.0 * uniform_open(&mut g),
+                    0.5 + 7.0 * uniform_open(&mut g),
+                )
+            })
+            .collect();
+        let vel = vec![Vec2::zeros(); info.n];
+        let images = vec![0; info.n];
+        surf.fill_cells(&Snapshot {
+            time: 0.0,
+            index: 0,
+            positions: &pos,
+            velocities: &vel,
+            images: &images,
+            info: &info,
+        });
+        let (cw, lh) = (0.7, 0.45);
+        let mut total = 0.0;
+        for i in 0..20 {
+            for j in 0..20 {
+                let mut expect = 0.0;
+                for p in &pos {
+                    for shift in [-14.0, 0.0, 14.0] {
+                        let xa = i as f64 * cw - (p.x + shift);
+                        let ya = j as f64 * lh - p.y;
+                        expect += rect_area(xa, xa + cw, ya, ya + lh, 0.5);
+                    }
+                }
+                let got = surf.cells[i * 20 + j] * cw * lh;
+                assert!(
+                    (got - expect).abs() < 1e-12,
+                    "cell ({i}, {j}): {got} vs {expect}"
+                );
+                total += got;
+            }
+        }
+        assert!((total - info.n as f64 * PI / 4.0).abs() < 1e-10, "{total}");
     }
 
     #[test]
