@@ -263,6 +263,7 @@ impl Surface {
         let r = self.radius;
         let top = n_layers as f64 * lh;
         let mut corners = std::mem::take(&mut self.corners);
+        let mut chords: Vec<(f64, f64, f64)> = Vec::with_capacity(4);
         for p in snapshot.positions {
             if p.y - r >= top || p.y + r <= 0.0 {
                 continue;
@@ -273,14 +274,24 @@ impl Surface {
             let j1 = (((p.y + r) / lh).floor() as usize).min(n_layers - 1);
             // Quadrant areas at the cell corners (relative to the centre),
             // each shared by up to four cells: (ni + 1) (nj + 1) evaluations
-            // instead of 4 ni nj.
+            // instead of 4 ni nj, from one chord primitive per grid line.
             let (ni, nj) = ((i1 - i0 + 1) as usize, j1 - j0 + 1);
+            chords.clear();
+            for b in 0..=nj {
+                let v = (j0 + b) as f64 * lh - p.y;
+                let (w, pw) = chord_at_height(v, r);
+                chords.push((v, w, pw));
+            }
             corners.clear();
             for a in 0..=ni {
                 let u = (i0 + a as i64) as f64 * cw - p.x;
-                for b in 0..=nj {
-                    let v = (j0 + b) as f64 * lh - p.y;
-                    corners.push(quadrant_area(u, v, r));
+                let pu = if u > -r {
+                    chord_primitive(u.min(r), r)
+                } else {
+                    0.0
+                };
+                for &(v, w, pw) in chords.iter() {
+                    corners.push(quadrant_area_from(u, pu, v, w, pw, r));
                 }
             }
             let f = |a: usize, b: usize| corners[a * (nj + 1) + b];
@@ -309,29 +320,49 @@ fn chord_primitive(x: f64, r: f64) -> f64 {
 
 /// Area of the part of the disk of radius `r` centred at the origin with
 /// `X <= u` and `Y <= v`. A rectangle's area follows by inclusion-exclusion.
+#[cfg(test)]
 fn quadrant_area(u: f64, v: f64, r: f64) -> f64 {
+    let (w, pw) = chord_at_height(v, r);
+    quadrant_area_from(u, chord_primitive(u.min(r), r), v, w, pw, r)
+}
+
+/// For a height `v`, the half-width `w = sqrt(r^2 - v^2)` of the chord
+/// there and `p(w)` (0 when |v| >= r, where no chord is cut).
+fn chord_at_height(v: f64, r: f64) -> (f64, f64) {
+    if v.abs() >= r {
+        return (0.0, 0.0);
+    }
+    let w = (r * r - v * v).sqrt();
+    (w, chord_primitive(w, r))
+}
+
+/// [`quadrant_area`] from precomputed `pu = p(min(u, r))` and the chord at
+/// `v` ([`chord_at_height`]), where `p` is [`chord_primitive`]: a disk cut
+/// by a grid needs `p` once per grid line, not four times per cell corner.
+/// `p` is odd, so `p(-w) = -pw`, and `p(-r) = -pi r^2 / 4`.
+fn quadrant_area_from(u: f64, pu: f64, v: f64, w: f64, pw: f64, r: f64) -> f64 {
     if u <= -r || v <= -r {
         return 0.0;
     }
     let u = u.min(r);
-    let p = |x: f64| chord_primitive(x, r);
+    let p_minus_r = -0.25 * std::f64::consts::PI * r * r;
     if v >= r {
         // Every chord lies wholly below v.
-        return 2.0 * (p(u) - p(-r));
+        return 2.0 * (pu - p_minus_r);
     }
     // For |X| > w the chord's half-length is below |v|: wholly below v if
     // v >= 0, wholly above if v < 0. For |X| <= w it is cut at v.
-    let w = (r * r - v * v).max(0.0).sqrt();
     let mut area = 0.0;
     if v >= 0.0 {
-        area += 2.0 * (p(u.min(-w)) - p(-r));
+        let left = if u <= -w { pu } else { -pw };
+        area += 2.0 * (left - p_minus_r);
         if u > w {
-            area += 2.0 * (p(u) - p(w));
+            area += 2.0 * (pu - pw);
         }
     }
     if u > -w {
-        let b = u.min(w);
-        area += v * (b + w) + p(b) - p(-w);
+        let (b, pb) = if u <= w { (u, pu) } else { (w, pw) };
+        area += v * (b + w) + pb + pw;
     }
     area
 }
@@ -510,6 +541,54 @@ mod tests {
         assert!((rect_area(-1.0, 1.0, -0.25, 0.25, r) - strip).abs() < 1e-14);
     }
 
+    /// The direct form (four chord primitives per corner), as a reference.
+    fn quadrant_area_direct(u: f64, v: f64, r: f64) -> f64 {
+        if u <= -r || v <= -r {
+            return 0.0;
+        }
+        let u = u.min(r);
+        let p = |x: f64| chord_primitive(x, r);
+        if v >= r {
+            return 2.0 * (p(u) - p(-r));
+        }
+        let w = (r * r - v * v).max(0.0).sqrt();
+        let mut area = 0.0;
+        if v >= 0.0 {
+            area += 2.0 * (p(u.min(-w)) - p(-r));
+            if u > w {
+                area += 2.0 * (p(u) - p(w));
+            }
+        }
+        if u > -w {
+            let b = u.min(w);
+            area += v * (b + w) + p(b) - p(-w);
+        }
+        area
+    }
+
+    #[test]
+    fn precomputed_primitives_give_the_direct_quadrant_area() {
+        use crate::testutil::{rng, uniform_open};
+        let mut g = rng(11);
+        for _ in 0..100_000 {
+            let (u, v) = (
+                1.4 * uniform_open(&mut g) - 0.7,
+                1.4 * uniform_open(&mut g) - 0.7,
+            );
+            let (a, b) = (quadrant_area(u, v, 0.5), quadrant_area_direct(u, v, 0.5));
+            assert!((a - b).abs() < 1e-15, "({u}, {v}): {a} vs {b}");
+        }
+        for (u, v) in [
+            (0.5, 0.5),
+            (-0.5, 0.2),
+            (0.2, -0.5),
+            (0.0, 0.0),
+            (0.5, -0.1),
+        ] {
+            assert!((quadrant_area(u, v, 0.5) - quadrant_area_direct(u, v, 0.5)).abs() < 1e-15);
+        }
+    }
+
     #[test]
     fn shared_corner_areas_equal_the_per_cell_areas() {
         // fill_cells evaluates quadrant areas once per cell corner; the
@@ -560,7 +639,8 @@ mod tests {
                     for shift in [-14.0, 0.0, 14.0] {
                         let xa = i as f64 * cw - (p.x + shift);
                         let ya = j as f64 * lh - p.y;
-                        expect += rect_area(xa, xa + cw, ya, ya + lh, 0.5);
+                        let q = |x, y| quadrant_area_direct(x, y, 0.5);
+                        expect += q(xa + cw, ya + lh) - q(xa, ya + lh) - q(xa + cw, ya) + q(xa, ya);
                     }
                 }
                 let got = surf.cells[i * 20 + j] * cw * lh;
