@@ -43,6 +43,12 @@ pub struct HolesSpec {
     /// At most this many samples are stored in the pattern (the first ones);
     /// counts and lifetimes use every sample.
     pub max_samples: usize,
+    /// Holes narrower than this many columns are noise: runs of fewer hole
+    /// columns are dropped, then gaps of fewer columns between holes are
+    /// closed (a morphological opening and closing), before holes are
+    /// counted and tracked. Default 1: every run is a hole (the
+    /// paper's rule). The stored pattern is always the raw counts.
+    pub min_width: usize,
 }
 
 impl Default for HolesSpec {
@@ -52,6 +58,7 @@ impl Default for HolesSpec {
             threshold: None,
             stride: 1,
             max_samples: 4096,
+            min_width: 1,
         }
     }
 }
@@ -73,6 +80,9 @@ impl HolesSpec {
         }
         if self.max_samples == 0 {
             return Err(out_of_range(key("max_samples"), 0, ">= 1"));
+        }
+        if self.min_width == 0 {
+            return Err(out_of_range(key("min_width"), 0, ">= 1"));
         }
         Ok(())
     }
@@ -102,6 +112,8 @@ pub struct Holes {
     threshold: f64,
     stride: u64,
     max_samples: usize,
+    #[serde(default = "one")]
+    min_width: usize,
     /// Samples offered so far (for the stride).
     seen: u64,
     /// Samples used.
@@ -128,6 +140,8 @@ pub struct Holes {
 #[derive(Clone, Debug, Default)]
 struct Scratch {
     counts: Vec<u32>,
+    mask: Vec<bool>,
+    gaps: Vec<(usize, usize)>,
     runs: Vec<(usize, usize)>,
     labels: Vec<u32>,
     pairs: Vec<(usize, usize, usize)>,
@@ -148,6 +162,7 @@ impl Holes {
             threshold: spec.threshold.unwrap_or(info.n as f64 / n_x as f64),
             stride: spec.stride.max(1),
             max_samples: spec.max_samples,
+            min_width: spec.min_width.max(1),
             seen: 0,
             used: 0,
             first_time: 0.0,
@@ -188,6 +203,29 @@ impl Holes {
                 .lifetimes
                 .entry(self.used - 1 - hole.birth)
                 .or_insert(0) += 1;
+        }
+    }
+}
+
+fn one() -> usize {
+    1
+}
+
+/// Drops runs of hole columns narrower than `w` from the periodic `mask`,
+/// then closes gaps narrower than `w` between the remaining ones (a run or
+/// gap spanning every column is left alone). Opening first: closing first
+/// would join the scattered one-column fragments of a condensed bed, whose
+/// counts straddle N_h, into one system-wide hole.
+fn clean_mask(mask: &mut [bool], w: usize, scratch: &mut Vec<(usize, usize)>) {
+    let n = mask.len();
+    for hole in [true, false] {
+        periodic_runs(|i| mask[i] == hole, n, scratch);
+        for &(start, len) in scratch.iter() {
+            if len < w && len < n {
+                for c in start..start + len {
+                    mask[c % n] = !hole;
+                }
+            }
         }
     }
 }
@@ -235,8 +273,14 @@ impl Accumulator for Holes {
             s.counts[i] += 1;
         }
         let threshold = self.threshold;
-        let counts = &s.counts;
-        periodic_runs(|i| f64::from(counts[i]) < threshold, n_x, &mut s.runs);
+        s.mask.clear();
+        s.mask
+            .extend(s.counts.iter().map(|&c| f64::from(c) < threshold));
+        if self.min_width > 1 {
+            clean_mask(&mut s.mask, self.min_width, &mut s.gaps);
+        }
+        let mask = &s.mask;
+        periodic_runs(|i| mask[i], n_x, &mut s.runs);
 
         // Label the current holes by column.
         s.labels.clear();
@@ -416,5 +460,27 @@ mod tests {
         assert_eq!(runs, vec![(0, 4)]);
         periodic_runs(|_| false, 4, &mut runs);
         assert!(runs.is_empty());
+    }
+
+    #[test]
+    fn narrow_fragments_go_and_specks_inside_a_hole_close() {
+        let parse = |t: &str| t.bytes().map(|b| b == b'#').collect::<Vec<bool>>();
+        let mut scratch = Vec::new();
+        // A one-column and a two-column fragment vanish; three pieces of a
+        // hole split by one-column specks become one hole; a hole across
+        // x = 0 survives whole. (Pieces narrower than w inside a hole go
+        // with the fragments: opening comes first.)
+        let mut m = parse("##..#...##.....###.###.###....####");
+        clean_mask(&mut m, 3, &mut scratch);
+        assert_eq!(m, parse("##.............###########....####"));
+        // w = 1 changes nothing; an all-hole or hole-free mask stays.
+        let mut m = parse("#.#..#");
+        clean_mask(&mut m, 1, &mut scratch);
+        assert_eq!(m, parse("#.#..#"));
+        for t in ["######", "......"] {
+            let mut m = parse(t);
+            clean_mask(&mut m, 3, &mut scratch);
+            assert_eq!(m, parse(t));
+        }
     }
 }
