@@ -2,7 +2,31 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::strip::area_in_strip;
+use crate::strip::area_below;
+
+/// `x.floor() as i64`, without the call: the target's baseline SSE2 has no
+/// rounding instruction, so `f64::floor` is a library call, and heights are
+/// floored several times per disk per sample. Truncation is the floor for
+/// x >= 0; one less for a negative non-integer. NaN gives 0, as the cast of
+/// NaN's floor does.
+pub(crate) fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) > x {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
+}
+
+/// `x.ceil() as i64`, without the call (see [`floor_i64`]).
+pub(crate) fn ceil_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) < x {
+        i.saturating_add(1)
+    } else {
+        i
+    }
+}
 
 /// Where a height falls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,14 +51,14 @@ pub struct LayerGrid {
 impl LayerGrid {
     /// The layer of height `y` (below the floor counts as layer 0).
     pub fn of(&self, y: f64) -> Layer {
-        let j = (y / self.thickness).floor();
+        let j = floor_i64(y / self.thickness);
         if self.periodic {
             let n = self.cap as i64;
-            return Layer::In((j as i64).rem_euclid(n) as usize);
+            return Layer::In(j.rem_euclid(n) as usize);
         }
-        if j < 0.0 {
+        if j < 0 {
             Layer::In(0)
-        } else if j >= self.cap as f64 {
+        } else if j >= self.cap as i64 {
             Layer::Above
         } else {
             Layer::In(j as usize)
@@ -56,10 +80,17 @@ impl LayerGrid {
     /// the floor go to layer 0, and a periodic box wraps them).
     pub fn for_each_piece(&self, yc: f64, a: f64, mut f: impl FnMut(usize, f64)) {
         let t = self.thickness;
-        let j0 = ((yc - a) / t).floor() as i64;
-        let j1 = ((yc + a) / t).floor() as i64;
+        let j0 = floor_i64((yc - a) / t);
+        let j1 = floor_i64((yc + a) / t);
+        // A strip's area is C(top) - C(bottom) (`area_below`); a boundary
+        // between two strips is the top of one and the bottom of the next,
+        // so each boundary's C is evaluated once, with the same operands as
+        // `area_in_strip` would use.
+        let mut below = area_below(j0 as f64 * t - yc, a);
         for j in j0..=j1 {
-            let area = area_in_strip(yc, a, j as f64 * t, (j + 1) as f64 * t);
+            let top = area_below((j + 1) as f64 * t - yc, a);
+            let area = (top - below).max(0.0);
+            below = top;
             if area <= 0.0 {
                 continue;
             }
@@ -80,7 +111,107 @@ impl LayerGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::strip::area_in_strip;
+    use crate::testutil::{rng, uniform_open};
     use std::f64::consts::PI;
+
+    #[test]
+    fn fast_floor_and_ceil_equal_the_library() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -0.5,
+            1e17,
+            -1e17,
+            4503599627370497.0,
+        ];
+        xs.extend([
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ]);
+        for x in [3.0f64, -3.0, 2.5, -2.5] {
+            xs.push(f64::from_bits(x.to_bits() - 1));
+            xs.push(f64::from_bits(x.to_bits() + 1));
+        }
+        let mut r = rng(3);
+        xs.extend((0..10_000).map(|_| 100.0 * (2.0 * uniform_open(&mut r) - 1.0)));
+        for x in xs {
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
+        }
+        assert_eq!(floor_i64(f64::NAN), f64::NAN.floor() as i64);
+    }
+
+    /// The pieces as they were computed: every strip from `area_in_strip`.
+    fn pieces_by_strip(g: &LayerGrid, yc: f64, a: f64) -> Vec<(usize, f64)> {
+        let t = g.thickness;
+        let j0 = ((yc - a) / t).floor() as i64;
+        let j1 = ((yc + a) / t).floor() as i64;
+        let mut out = Vec::new();
+        for j in j0..=j1 {
+            let area = area_in_strip(yc, a, j as f64 * t, (j + 1) as f64 * t);
+            if area <= 0.0 {
+                continue;
+            }
+            let idx = if g.periodic {
+                j.rem_euclid(g.cap as i64) as usize
+            } else if j < 0 {
+                0
+            } else if j as usize >= g.cap {
+                continue;
+            } else {
+                j as usize
+            };
+            out.push((idx, area));
+        }
+        out
+    }
+
+    #[test]
+    fn shared_boundaries_give_the_strip_formula_bit_for_bit() {
+        let mut r = rng(4);
+        for &(t, cap, periodic) in &[
+            (1.0, 40, false),
+            (0.3, 100, false),
+            (2.5, 8, false),
+            (1.0, 30, true),
+            (0.7, 13, true),
+        ] {
+            let g = LayerGrid {
+                thickness: t,
+                cap,
+                periodic,
+            };
+            let top = t * cap as f64;
+            let mut ys: Vec<f64> = (0..2000)
+                .map(|_| (top + 2.0) * uniform_open(&mut r) - 1.0)
+                .collect();
+            // Centres a radius off a boundary and on one.
+            ys.extend([
+                0.5,
+                1.0,
+                1.5,
+                3.0 * t + 0.5,
+                3.0 * t - 0.5,
+                3.0 * t,
+                top - 0.5,
+            ]);
+            for yc in ys {
+                let mut got = Vec::new();
+                g.for_each_piece(yc, 0.5, |j, area| got.push((j, area)));
+                let want = pieces_by_strip(&g, yc, 0.5);
+                assert_eq!(got.len(), want.len(), "t {t} yc {yc}");
+                for (x, y) in got.iter().zip(&want) {
+                    assert_eq!((x.0, x.1.to_bits()), (y.0, y.1.to_bits()), "t {t} yc {yc}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn indices_and_pieces() {

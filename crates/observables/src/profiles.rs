@@ -19,7 +19,7 @@ use edisks_engine::Snapshot;
 use serde::{Deserialize, Serialize};
 
 use crate::blocking::Blocking;
-use crate::layers::{Layer, LayerGrid};
+use crate::layers::{Layer, LayerGrid, ceil_i64};
 use crate::{Accumulator, Estimate, Table};
 
 const AREA: usize = 0;
@@ -286,7 +286,7 @@ impl Accumulator for Profiles {
             };
             // Make room for every layer the disk overlaps (a periodic grid
             // is complete from the start).
-            let top = ((p.y + self.radius) / grid.thickness).ceil() as i64 - 1;
+            let top = ceil_i64((p.y + self.radius) / grid.thickness) - 1;
             let top = (top.max(j as i64) as usize).min(grid.cap - 1);
             self.ensure(if grid.periodic { grid.cap - 1 } else { top });
             let vx2 = v.x * v.x;
