@@ -55,9 +55,9 @@ pub struct VelocityCorrelation {
     in_block: u64,
     blocks_done: u64,
     layers: BTreeMap<usize, LayerCorrelation>,
-    /// Reused per-sample buffers of (x, v_x) by layer.
+    /// Reused per-sample buffers of (x, v_x), indexed by layer.
     #[serde(skip)]
-    members: BTreeMap<usize, Vec<(f64, f64)>>,
+    members: Vec<Vec<(f64, f64)>>,
 }
 
 impl VelocityCorrelation {
@@ -92,7 +92,7 @@ impl VelocityCorrelation {
             in_block: 0,
             blocks_done: 0,
             layers,
-            members: BTreeMap::new(),
+            members: Vec::new(),
         }
     }
 
@@ -143,18 +143,31 @@ impl VelocityCorrelation {
 
 impl Accumulator for VelocityCorrelation {
     fn sample(&mut self, s: &Snapshot<'_>) {
-        for m in self.members.values_mut() {
+        for m in &mut self.members {
             m.clear();
         }
+        let w = self.width;
         for (p, v) in s.positions.iter().zip(s.velocities) {
             if let Layer::In(j) = self.grid.of(p.y)
                 && self.measured(j)
             {
-                self.members.entry(j).or_default().push((p.x, v.x));
+                if j >= self.members.len() {
+                    self.members.resize_with(j + 1, Vec::new);
+                }
+                // The engine's x is in [0, L_x] (round-off can leave L_x
+                // itself), where |xa - xb| <= L_x needs no modulo: at
+                // exactly L_x, folding gives 0 as the modulo did. Anything
+                // else is brought into [0, L_x) first.
+                let x = if (0.0..=w).contains(&p.x) {
+                    p.x
+                } else {
+                    p.x.rem_euclid(w)
+                };
+                self.members[j].push((x, v.x));
             }
         }
-        let (w, half, dr, bins) = (self.width, 0.5 * self.width, self.dr, self.bins);
-        for (&j, m) in &self.members {
+        let (half, dr, bins) = (0.5 * w, self.dr, self.bins);
+        for (j, m) in self.members.iter().enumerate() {
             if m.is_empty() {
                 continue;
             }
@@ -163,17 +176,34 @@ impl Accumulator for VelocityCorrelation {
                 .layers
                 .entry(j)
                 .or_insert_with(|| LayerCorrelation::new(bins + 1, blocks_done));
+            let acc = &mut l.scratch[..=bins];
+            // The last R bin's index less one, as a float (exact).
+            let top = (bins - 1) as f64;
+            // All pairs, in the order (a, b > a) of the disks, so the sums
+            // are the same to the last bit as any pair-by-pair visit in
+            // this order. Binning by sorted x or prefix sums does not pay
+            // here: a dense layer holds about one disk per unit length, so
+            // a disk has only ~2 partners per bin of width 1.
             for (a, &(xa, va)) in m.iter().enumerate() {
-                l.scratch[0][0] += va * va;
-                l.scratch[0][1] += 1.0;
+                acc[0][0] += va * va;
+                acc[0][1] += 1.0;
                 for &(xb, vb) in &m[a + 1..] {
-                    let mut dx = (xa - xb).abs() % w;
-                    if dx > half {
-                        dx = w - dx;
-                    }
-                    let r = ((dx / dr) as usize).min(bins - 1) + 1;
-                    l.scratch[r][0] += va * vb;
-                    l.scratch[r][1] += 1.0;
+                    let d = (xa - xb).abs();
+                    // Minimum image, the modulo's `if d > half { w - d }`:
+                    // w - d is exact for d > half (Sterbenz) and then below
+                    // d; for d <= half it rounds to >= half >= d. Written
+                    // as a comparison of the two it is one `minsd`.
+                    let e = w - d;
+                    let dx = if e < d { e } else { d };
+                    // dx / dr >= 0, so the truncating cast is the floor;
+                    // clamping before it (floor is monotone) is the same as
+                    // min(floor, bins - 1), and a `minsd` instead of a branch.
+                    let q = dx / dr;
+                    let q = if q < top { q } else { top };
+                    let r = q as u32 as usize + 1;
+                    let cell = &mut acc[r];
+                    cell[0] += va * vb;
+                    cell[1] += 1.0;
                 }
             }
         }
@@ -212,10 +242,154 @@ impl Accumulator for VelocityCorrelation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::{rng, uniform_open};
+    use crate::testutil::{gaussian, rng, uniform_open};
     use edisks_engine::SystemInfo;
     use edisks_geometry::Vec2;
     use std::f64::consts::TAU;
+
+    /// The pair sums as first written: the modulo per pair, every pair
+    /// (a, b > a) of a layer in disk order, all samples in one block.
+    fn brute_force(
+        snaps: &[(Vec<Vec2>, Vec<Vec2>)],
+        width: f64,
+        dr: f64,
+        layers: usize,
+    ) -> Vec<Vec<[f64; 2]>> {
+        let bins = ((0.5 * width / dr).ceil() as usize).max(1);
+        let mut out = vec![vec![[0.0; 2]; bins + 1]; layers];
+        for (pos, vel) in snaps {
+            for (j, acc) in out.iter_mut().enumerate() {
+                let m: Vec<(f64, f64)> = pos
+                    .iter()
+                    .zip(vel)
+                    .filter(|(p, _)| p.y.floor() as usize == j)
+                    .map(|(p, v)| (p.x, v.x))
+                    .collect();
+                for (a, &(xa, va)) in m.iter().enumerate() {
+                    acc[0][0] += va * va;
+                    acc[0][1] += 1.0;
+                    for &(xb, vb) in &m[a + 1..] {
+                        let mut dx = (xa - xb).abs() % width;
+                        if dx > 0.5 * width {
+                            dx = width - dx;
+                        }
+                        let r = ((dx / dr) as usize).min(bins - 1) + 1;
+                        acc[r][0] += va * vb;
+                        acc[r][1] += 1.0;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Random snapshots of `n` disks in `layers` layers of a box of width
+    /// `width`, x from `x_of`.
+    fn random_snapshots(
+        n: usize,
+        layers: usize,
+        samples: usize,
+        seed: u64,
+        x_of: impl Fn(f64) -> f64,
+    ) -> Vec<(Vec<Vec2>, Vec<Vec2>)> {
+        let mut r = rng(seed);
+        (0..samples)
+            .map(|_| {
+                let pos = (0..n)
+                    .map(|_| {
+                        let x = x_of(uniform_open(&mut r));
+                        Vec2::new(x, layers as f64 * (1.0 - uniform_open(&mut r)))
+                    })
+                    .collect();
+                let vel = (0..n).map(|_| Vec2::new(gaussian(&mut r), 0.0)).collect();
+                (pos, vel)
+            })
+            .collect()
+    }
+
+    /// Feeds `snaps` to a correlation of every layer below `layers`, all in
+    /// one base block, and returns its per-layer sums.
+    fn measured_sums(
+        snaps: &[(Vec<Vec2>, Vec<Vec2>)],
+        width: f64,
+        dr: f64,
+        layers: usize,
+    ) -> Vec<Vec<[f64; 2]>> {
+        let info = SystemInfo {
+            n: snaps[0].0.len(),
+            width,
+            height: f64::INFINITY,
+            g: 0.01,
+            diameter: 1.0,
+            mass: 1.0,
+            periodic_y: false,
+        };
+        let grid = LayerGrid {
+            thickness: 1.0,
+            cap: 100,
+            periodic: false,
+        };
+        let mut c = VelocityCorrelation::new(grid, width, dr, layers as f64, &[], 1 << 20);
+        let images = vec![0i64; info.n];
+        for (t, (pos, vel)) in snaps.iter().enumerate() {
+            c.sample(&Snapshot {
+                time: t as f64,
+                index: t as u64,
+                positions: pos,
+                velocities: vel,
+                images: &images,
+                info: &info,
+            });
+        }
+        (0..layers).map(|j| c.layers[&j].scratch.clone()).collect()
+    }
+
+    #[test]
+    fn pair_sums_without_the_modulo_equal_the_modulo_bit_for_bit() {
+        // x in [0, L_x], both edges included (the engine can hand over
+        // exactly L_x after round-off); dr = 0.7 does not divide L_x / 2.
+        let width = 23.0;
+        for &dr in &[1.0, 0.7, 5.0] {
+            let mut snaps = random_snapshots(120, 3, 6, 11, |u| width * u);
+            let (pos, _) = &mut snaps[0];
+            pos[0].x = width;
+            pos[1].x = 0.0;
+            pos[2].x = 0.5 * width;
+            pos[3].x = width;
+            for p in &mut pos[..4] {
+                p.y = 0.5;
+            }
+            let got = measured_sums(&snaps, width, dr, 3);
+            let want = brute_force(&snaps, width, dr, 3);
+            for (j, (g, w)) in got.iter().zip(&want).enumerate() {
+                for (r, (g, w)) in g.iter().zip(w).enumerate() {
+                    assert_eq!(
+                        (g[0].to_bits(), g[1]),
+                        (w[0].to_bits(), w[1]),
+                        "dr {dr} layer {j} bin {r}: {g:?} vs {w:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn positions_outside_the_box_are_wrapped_like_the_modulo() {
+        // Not from the engine, but the modulo took any x: disks a box or
+        // two to either side land in the same bins, sums to round-off.
+        let width = 17.0;
+        let snaps = random_snapshots(80, 2, 4, 12, |u| width * (5.0 * u - 2.0));
+        let got = measured_sums(&snaps, width, 1.0, 2);
+        let want = brute_force(&snaps, width, 1.0, 2);
+        for (g, w) in got.iter().flatten().zip(want.iter().flatten()) {
+            assert_eq!(g[1], w[1], "pair counts");
+            // The sum's scale: about (2/pi) per pair for Gaussian v_x.
+            assert!(
+                (g[0] - w[0]).abs() <= 1e-12 * w[1].max(1.0),
+                "{g:?} vs {w:?}"
+            );
+        }
+    }
 
     #[test]
     fn cosine_wave_gives_its_correlation() {
