@@ -166,7 +166,7 @@ impl Accumulator for VelocityCorrelation {
                 self.members[j].push((x, v.x));
             }
         }
-        let (half, dr, bins) = (0.5 * w, self.dr, self.bins);
+        let (dr, bins) = (self.dr, self.bins);
         for (j, m) in self.members.iter().enumerate() {
             if m.is_empty() {
                 continue;
@@ -189,9 +189,9 @@ impl Accumulator for VelocityCorrelation {
                 acc[0][1] += 1.0;
                 for &(xb, vb) in &m[a + 1..] {
                     let d = (xa - xb).abs();
-                    // Minimum image, the modulo's `if d > half { w - d }`:
-                    // w - d is exact for d > half (Sterbenz) and then below
-                    // d; for d <= half it rounds to >= half >= d. Written
+                    // Minimum image, the modulo's `if d > L_x/2 { w - d }`:
+                    // w - d is exact for d > L_x/2 (Sterbenz) and then below
+                    // d; for d <= L_x/2 it rounds to >= L_x/2 >= d. Written
                     // as a comparison of the two it is one `minsd`.
                     let e = w - d;
                     let dx = if e < d { e } else { d };

@@ -108,6 +108,42 @@ impl LayerGrid {
     }
 }
 
+/// Serde for per-layer accumulators kept as a `Vec<Option<T>>` indexed by
+/// layer (one index per disk per sample instead of a map search), written
+/// as the map `{layer: value}` of the layers present, as a `BTreeMap`
+/// field was, so checkpoints keep their format.
+pub(crate) mod by_layer {
+    use std::collections::BTreeMap;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<T: Serialize, S: Serializer>(
+        v: &[Option<T>],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let m: BTreeMap<usize, &T> = v
+            .iter()
+            .enumerate()
+            .filter_map(|(j, x)| x.as_ref().map(|x| (j, x)))
+            .collect();
+        m.serialize(s)
+    }
+
+    pub fn deserialize<'de, T: Deserialize<'de>, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Vec<Option<T>>, D::Error> {
+        let m = BTreeMap::<usize, T>::deserialize(d)?;
+        let mut v: Vec<Option<T>> = Vec::new();
+        for (j, x) in m {
+            if j >= v.len() {
+                v.resize_with(j + 1, || None);
+            }
+            v[j] = Some(x);
+        }
+        Ok(v)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

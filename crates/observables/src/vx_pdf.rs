@@ -62,7 +62,9 @@ impl Histogram {
         } else if x >= b.bins as f64 {
             self.over += 1;
         } else {
-            self.counts[x as usize] += 1;
+            // 0 <= x < bins <= 10^6: the u32 cast is the floor, shorter
+            // than the saturating one to usize.
+            self.counts[x as u32 as usize] += 1;
         }
     }
 
@@ -105,9 +107,10 @@ pub struct VxPdf {
     bins: Bins,
     /// Every layer below this index is kept.
     tracked: usize,
-    /// Histograms by layer (the tracked ones, created on first reach, and
-    /// those of the requested heights).
-    layers: BTreeMap<usize, Histogram>,
+    /// Histograms by layer index (the tracked ones, created on first
+    /// reach, and those of the requested heights).
+    #[serde(with = "crate::layers::by_layer")]
+    layers: Vec<Option<Histogram>>,
     /// Requested heights.
     heights: Vec<f64>,
     /// All disks.
@@ -135,10 +138,13 @@ impl VxPdf {
             bins,
         };
         let tracked = ((tracked_height / grid.thickness).ceil() as usize).min(grid.cap);
-        let mut layers = BTreeMap::new();
+        let mut layers: Vec<Option<Histogram>> = Vec::new();
         for &h in heights {
             if let Layer::In(j) = grid.of(h) {
-                layers.entry(j).or_insert_with(|| Histogram::new(bins));
+                if j >= layers.len() {
+                    layers.resize_with(j + 1, || None);
+                }
+                layers[j].get_or_insert_with(|| Histogram::new(bins));
             }
         }
         VxPdf {
@@ -158,7 +164,7 @@ impl VxPdf {
 
     /// The histogram of layer `j`, if it is kept.
     pub fn layer(&self, j: usize) -> Option<&Histogram> {
-        self.layers.get(&j)
+        self.layers.get(j)?.as_ref()
     }
 
     /// The histogram of the layer containing height `y`, if kept.
@@ -182,13 +188,12 @@ impl Accumulator for VxPdf {
             self.all.add(&self.bins, v.x);
             if let Layer::In(j) = self.grid.of(p.y) {
                 let h = if j < self.tracked {
-                    Some(
-                        self.layers
-                            .entry(j)
-                            .or_insert_with(|| Histogram::new(nbins)),
-                    )
+                    if j >= self.layers.len() {
+                        self.layers.resize_with(j + 1, || None);
+                    }
+                    Some(self.layers[j].get_or_insert_with(|| Histogram::new(nbins)))
                 } else {
-                    self.layers.get_mut(&j)
+                    self.layers.get_mut(j).and_then(Option::as_mut)
                 };
                 if let Some(h) = h {
                     h.add(&self.bins, v.x);
@@ -260,6 +265,13 @@ mod tests {
         assert_eq!(p.layer(2).unwrap().counts, vec![0, 0, 1, 0]);
         assert!(p.layer(7).is_none(), "layer 7 is above the tracked height");
         assert_eq!(height_label(12.0), "y12");
+        // Checkpoints store the kept layers as a map {layer: histogram}.
+        let json = serde_json::to_value(&p).unwrap();
+        let keys: Vec<&String> = json["layers"].as_object().unwrap().keys().collect();
+        assert_eq!(keys, ["2", "50"]);
+        let back: VxPdf = serde_json::from_value(json).unwrap();
+        assert_eq!(back, p);
+        assert_eq!(back.layer(2).unwrap().counts, vec![0, 0, 1, 0]);
         assert_eq!(height_label(12.5), "y12.5");
     }
 }
