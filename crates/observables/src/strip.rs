@@ -21,7 +21,9 @@ pub fn area_below(h: f64, a: f64) -> f64 {
 }
 
 /// Area of the disk of radius `a` centred at height `yc` inside the strip
-/// `[y0, y1)`.
+/// `[y0, y1)`: the definition `LayerGrid::for_each_piece` must reproduce
+/// (it shares each boundary between two strips), kept for its tests.
+#[cfg(test)]
 pub fn area_in_strip(yc: f64, a: f64, y0: f64, y1: f64) -> f64 {
     (area_below(y1 - yc, a) - area_below(y0 - yc, a)).max(0.0)
 }
