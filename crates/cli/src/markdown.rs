@@ -274,15 +274,16 @@ fn phase_section(out: &mut String, data: &SweepData, ph: &Phases) {
     );
     let _ = writeln!(
         out,
-        "| Λ | phase | f(H_fmax) | holes fraction | longest hole (τ) | C(L_x/2)/C(0) | R_min/(L_x/2) | A_max | μ |\n|---|---|---|---|---|---|---|---|---|"
+        "| Λ | phase | f(H_fmax) | holes per sample | holes fraction | longest hole (τ) | C(L_x/2)/C(0) | R_min/(L_x/2) | A_max | μ |\n|---|---|---|---|---|---|---|---|---|---|"
     );
     for (g, p) in data.groups.iter().zip(&ph.phase) {
         let _ = writeln!(
             out,
-            "| {:.1} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {:.1} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             g.lambda,
             p.name(),
             pm(g.get("flatness_max")),
+            pm(g.get("holes_count_mean")),
             pm(g.get("holes_fraction_mean")),
             sig(g.get("hole_lifetime_max").mean, 3),
             pm(g.get("vx_corr_half")),
@@ -746,7 +747,7 @@ pub fn report(
         }
     );
     o.push_str(
-        "*Note*: with the paper's criterion (a column with fewer than N_h disks is a hole) count fluctuations around N_h flag about 40 % of the columns at every Λ from CP on (holes fraction in the phase table), so the mean hole fraction does not separate the phases; the large black domains of the patterns and the longest lifetimes do: near Λ_CL a hole opens and closes within the run, above it one hole persists for thousands of τ. At the largest Λ the bed is so dilute that most columns hold fewer than N_h disks, the holes merge into one and the longest lifetime grows again: there the criterion no longer tells holes from the gas.\n\n",
+        "*Reading*: the patterns are the paper's rule as it stands (a column of width d holding fewer than N_h disks is black). The mean count of a column is exactly N_h, so in a condensed bed count fluctuations alone put about 40 % of the columns below it, scattered as one- and two-column fragments; holes are therefore counted and tracked (holes per sample, fraction and lifetimes in the phase table) after dropping runs of hole columns narrower than `observables.holes.min_width` and then closing gaps narrower than it (set in the sweep file; docs/observables.md). At the largest Λ the bed is so dilute that most columns hold fewer than N_h disks and the holes merge into one: there the criterion no longer tells holes from the gas.\n\n",
     );
 
     // Size study.
