@@ -118,24 +118,30 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             let dj = &disks[j as usize];
             // The disk itself (same image) is rejected inside as receding.
             if let Some(t) = pair_time::<F, SHIFTED>(&self.field, di, dj, shift, *horizon) {
-                // Contact times are never NaN, so a plain select does
-                // (`f64::max` spends instructions on NaN handling).
-                let t = if t < self.now { self.now } else { t };
-                // Equal times go to the lower partner index, so the choice
-                // does not depend on the order of the cell lists (which a
-                // restored run rebuilds differently).
-                if t < best.time || (t == best.time && j < best.partner) {
-                    *best = BestPair {
-                        time: t,
-                        partner: j,
-                        stamp: 0,
-                    };
-                    if t < *horizon {
-                        *horizon = t;
-                    }
-                }
+                self.offer(t, j, best, horizon);
             }
             j = dj.next;
+        }
+    }
+
+    /// Takes a contact at `t` with partner `j` into `best` if it is earlier.
+    #[inline(always)]
+    fn offer(&self, t: f64, j: u32, best: &mut BestPair, horizon: &mut f64) {
+        // Contact times are never NaN, so a plain select does
+        // (`f64::max` spends instructions on NaN handling).
+        let t = if t < self.now { self.now } else { t };
+        // Equal times go to the lower partner index, so the choice
+        // does not depend on the order of the cell lists (which a
+        // restored run rebuilds differently).
+        if t < best.time || (t == best.time && j < best.partner) {
+            *best = BestPair {
+                time: t,
+                partner: j,
+                stamp: 0,
+            };
+            if t < *horizon {
+                *horizon = t;
+            }
         }
     }
 
@@ -263,14 +269,13 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             best.stamp = self.sched.counter(best.partner);
         }
         self.disks.best[i as usize] = best;
-        match other {
-            Some((t, kind)) if t <= best.time => self.sched.schedule(t, i, NO_PARTNER, kind),
-            _ if best.partner != NONE => {
-                self.sched
-                    .schedule(best.time, i, best.partner, Kind::Collision)
-            }
-            _ => {}
-        }
+        // One call site, so that the inlined push is not duplicated.
+        let (t, partner, kind) = match other {
+            Some((t, kind)) if t <= best.time => (t, NO_PARTNER, kind),
+            _ if best.partner != NONE => (best.time, best.partner, Kind::Collision),
+            _ => return,
+        };
+        self.sched.schedule(t, i, partner, kind);
     }
 
     /// Emits every sample of the grid due at or before local time `t`.
@@ -354,26 +359,25 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             if self.counters.events - start_events >= limits.max_events {
                 return Ok(crate::Stop::Events);
             }
-            let t_next = self.sched.peek_time().unwrap_or(f64::INFINITY);
-            if t_next > until_local {
-                if !until_local.is_finite() {
-                    return Err(EngineError::Integrity(
-                        "no event will ever happen (every disk at rest or flying freely forever)"
-                            .into(),
-                    ));
-                }
-                self.samples_until(until_local);
-                self.now = self.now.max(until_local);
-                return Ok(crate::Stop::Time);
-            }
-            self.samples_until(t_next);
-            // The scheduler drops stale entries inside pop, so the entry it
-            // returns may lie beyond the time limit: then it is put back
+            // The scheduler drops stale entries inside the pop, so the entry
+            // it returns may lie beyond the time limit: then it is put back
             // (or, if orphaned, re-predicted) without advancing time.
-            match self.sched.pop() {
-                None => unreachable!("peeked entry vanished"),
+            match self.sched.pop_not_after(until_local) {
+                None => {
+                    // Nothing pending up to the limit (or nothing at all).
+                    if !until_local.is_finite() {
+                        return Err(EngineError::Integrity(
+                            "no event will ever happen (every disk at rest or flying freely forever)"
+                                .into(),
+                        ));
+                    }
+                    self.samples_until(until_local);
+                    self.now = self.now.max(until_local);
+                    return Ok(crate::Stop::Time);
+                }
                 Some(Popped::Orphaned { time, owner }) => {
                     if time <= until_local {
+                        self.samples_until(time);
                         self.now = self.now.max(time);
                     }
                     self.predict(owner);
@@ -382,6 +386,10 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                     self.sched.schedule(ev.time, ev.owner, ev.partner, ev.kind);
                 }
                 Some(Popped::Valid(ev)) => {
+                    // Samples due before the event see the states before it
+                    // (taken after it, the disks it changed would be moved
+                    // backwards along their new velocities).
+                    self.samples_until(ev.time);
                     self.now = self.now.max(ev.time);
                     self.process(ev);
                     self.counters.events += 1;
@@ -430,10 +438,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         let (rb, vb) = self.disks.advance(&self.field, bu, t);
         let mut dr = ra - rb;
         let w = self.info.width;
-        dr.x -= w * (dr.x / w).round();
+        dr.x = nearest_image(dr.x, w);
         if B::PERIODIC_Y {
-            let h = self.info.height;
-            dr.y -= h * (dr.y / h).round();
+            dr.y = nearest_image(dr.y, self.info.height);
         }
         let dist = dr.norm();
         let n = dr / dist;
@@ -599,6 +606,24 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
     }
 }
 
+/// `d - p * (d / p).round()` for a separation `d` of two wrapped centres
+/// (`|d| < 1.5 p`), bit for bit, without the division and the library call
+/// of `round`: the quotient rounds to +-1 exactly when `|d| >= p / 2` (the
+/// halving is exact, the correctly rounded division is monotone, and just
+/// below p / 2 the quotient stays below 0.5), and then `p * 1.0 == p`.
+#[inline(always)]
+fn nearest_image(d: f64, p: f64) -> f64 {
+    let half = 0.5 * p;
+    if d >= half {
+        d - p
+    } else if d <= -half {
+        d + p
+    } else {
+        // `d - p * (+-0.0)` is `d`, except that -0.0 becomes +0.0.
+        d + 0.0
+    }
+}
+
 /// Contact time (local) of disk `a` with the image of disk `b` at `b`'s
 /// position plus `s` (`s` read only if `SHIFTED`), or None if they recede or
 /// cannot touch before `horizon`.
@@ -627,6 +652,14 @@ fn pair_time<F: Field, const SHIFTED: bool>(
     if SHIFTED {
         dr -= s;
     }
+    contact_from(t0, dr, dv, horizon)
+}
+
+/// The contact time of a pair with separation `dr` and relative velocity
+/// `dv` at local time `t0`, or None if they recede or cannot touch before
+/// `horizon`.
+#[inline(always)]
+fn contact_from(t0: f64, dr: Vec2, dv: Vec2, horizon: f64) -> Option<f64> {
     // Cheap rejections before the square root: receding pairs (and a disk
     // against itself: dr = dv = 0), and pairs that cannot touch before the
     // horizon (the smaller root is at least c / (2 |b|); the factor's slack
@@ -663,6 +696,31 @@ mod tests {
             t: if lcg(s) < 0.3 { 0.5 } else { lcg(s) },
             next: NONE,
             cell: 0,
+        }
+    }
+
+    /// The nearest-image shift equals the division-and-round form bit for bit.
+    #[test]
+    fn nearest_image_matches_round() {
+        let mut s = 11;
+        for p in [1.0, 3.0, 80.0, 200.0, 79.823_456_7] {
+            let half: f64 = 0.5 * p;
+            let mut cases = vec![0.0, -0.0, half, -half, p, -p, 1.2 * p, -1.2 * p];
+            for x in [half, -half] {
+                cases.push(f64::from_bits(x.to_bits() - 1));
+                cases.push(f64::from_bits(x.to_bits() + 1));
+            }
+            for _ in 0..10_000 {
+                cases.push((2.8 * lcg(&mut s) - 1.4) * p);
+            }
+            for d in cases {
+                let reference = d - p * (d / p).round();
+                assert_eq!(
+                    super::nearest_image(d, p).to_bits(),
+                    reference.to_bits(),
+                    "{d} {p}"
+                );
+            }
         }
     }
 

@@ -164,7 +164,7 @@ impl<T: Copy> CalendarQueue<T> {
     }
 
     /// Takes a free node (or grows the slab) and fills it.
-    #[inline]
+    #[inline(always)]
     fn alloc(&mut self, key: i64, seq: u64, item: T) -> u32 {
         let node = Node {
             key,
@@ -188,16 +188,27 @@ impl<T: Copy> CalendarQueue<T> {
     }
 
     /// Files entry `f` of virtual bucket `v` where it belongs now.
-    #[inline]
+    ///
+    /// The common case, a bucket of the year ahead, is inlined into every
+    /// push (a call cost about a fifth of a push); the heaps are not.
+    #[inline(always)]
     fn place(&mut self, f: Far, v: i64) {
-        if v <= self.cursor {
-            self.tuning.cost += u64::from(self.late.len().max(1).ilog2());
-            self.late.push(f);
-        } else if self.ahead(v) < self.heads.len() as u64 {
+        if v > self.cursor && self.ahead(v) < self.heads.len() as u64 {
             let slot = self.slot(v);
             self.nodes[f.idx as usize].next = self.heads[slot];
             self.heads[slot] = f.idx;
             self.near_len += 1;
+        } else {
+            self.place_in_heap(f, v);
+        }
+    }
+
+    /// [`Self::place`] for entries of the cursor's bucket or beyond the year.
+    #[inline(never)]
+    fn place_in_heap(&mut self, f: Far, v: i64) {
+        if v <= self.cursor {
+            self.tuning.cost += u64::from(self.late.len().max(1).ilog2());
+            self.late.push(f);
         } else {
             self.tuning.cost += far_trip(self.far.len());
             self.far.push(f);
@@ -270,6 +281,8 @@ impl<T: Copy> CalendarQueue<T> {
 
     /// Steps the cursor to the next non-empty bucket (or jumps to the far
     /// heap when every bucket is empty) and loads it. False when empty.
+    /// Not inlined: it runs once per bucket, and keeps the pop small.
+    #[inline(never)]
     fn advance(&mut self) -> bool {
         let mut steps = 0;
         while self.current.is_empty() && self.late.is_empty() {
@@ -294,7 +307,7 @@ impl<T: Copy> CalendarQueue<T> {
 }
 
 impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, time: f64, item: T) {
         assert!(time.is_finite(), "event time must be finite, got {time}");
         let key = key_of(time);
@@ -316,13 +329,27 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
 
     #[inline]
     fn pop(&mut self) -> Option<(f64, T)> {
+        self.pop_not_after(f64::INFINITY)
+    }
+
+    /// One search for the earliest entry serves both the test and the pop.
+    #[inline(always)]
+    fn pop_not_after(&mut self, limit: f64) -> Option<(f64, T)> {
         if !self.fill_current() {
             return None;
         }
         let f = if self.late_first() {
+            let f = *self.late.peek()?;
+            if time_of(f.key) > limit {
+                return None;
+            }
             self.tuning.cost += u64::from(self.late.len().ilog2());
             self.late.pop()
         } else {
+            let f = *self.current.last()?;
+            if time_of(f.key) > limit {
+                return None;
+            }
             self.current.pop()
         }?;
         let node = &mut self.nodes[f.idx as usize];

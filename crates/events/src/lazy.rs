@@ -66,8 +66,9 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
     }
 
     /// Schedules an event of `owner` (with `partner` or [`NO_PARTNER`]),
-    /// stamped with their current counters.
-    #[inline]
+    /// stamped with their current counters. Inlined: the engine pushes
+    /// from one place, and a call costs ~20 instructions of ~100.
+    #[inline(always)]
     pub fn schedule(&mut self, time: f64, owner: u32, partner: u32, kind: K) {
         let owner_stamp = self.counters[owner as usize];
         let partner_stamp = if partner == NO_PARTNER {
@@ -98,21 +99,28 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
     /// changed come back as [`Popped::Orphaned`].
     #[inline]
     pub fn pop(&mut self) -> Option<Popped<K>> {
-        while let Some((_, event)) = self.queue.pop() {
-            if event.owner_stamp != self.counters[event.owner as usize] {
-                continue;
-            }
-            if event.partner != NO_PARTNER
-                && event.partner_stamp != self.counters[event.partner as usize]
-            {
-                return Some(Popped::Orphaned {
-                    time: event.time,
-                    owner: event.owner,
-                });
-            }
-            return Some(Popped::Valid(event));
+        self.pop_not_after(f64::INFINITY)
+    }
+
+    /// Like [`pop`](Self::pop), but `None` without removing anything if the
+    /// earliest entry (stale or not) lies after `limit`. Once that entry is
+    /// taken, stale ones are dropped as by `pop`, so the entry handed back
+    /// may itself lie after `limit`.
+    #[inline]
+    pub fn pop_not_after(&mut self, limit: f64) -> Option<Popped<K>> {
+        let (_, mut event) = self.queue.pop_not_after(limit)?;
+        while event.owner_stamp != self.counters[event.owner as usize] {
+            event = self.queue.pop()?.1;
         }
-        None
+        if event.partner != NO_PARTNER
+            && event.partner_stamp != self.counters[event.partner as usize]
+        {
+            return Some(Popped::Orphaned {
+                time: event.time,
+                owner: event.owner,
+            });
+        }
+        Some(Popped::Valid(event))
     }
 
     /// Time of the earliest pending entry (possibly stale).

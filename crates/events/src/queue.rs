@@ -9,6 +9,15 @@ pub trait EventQueue<T: Copy> {
     fn pop(&mut self) -> Option<(f64, T)>;
     /// The time of the earliest entry, without removing it.
     fn peek_time(&mut self) -> Option<f64>;
+    /// Removes and returns the earliest entry if its time is not after
+    /// `limit`; `None` (nothing removed) if it is, or if the queue is empty.
+    /// The same as `peek_time` then `pop`, which a queue may do in one step.
+    fn pop_not_after(&mut self, limit: f64) -> Option<(f64, T)> {
+        match self.peek_time() {
+            Some(t) if t <= limit => self.pop(),
+            _ => None,
+        }
+    }
     /// Number of entries pending.
     fn len(&self) -> usize;
     /// True when nothing is pending.
