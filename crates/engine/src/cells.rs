@@ -18,6 +18,20 @@ pub(crate) struct Neighbour {
     pub shift: Vec2,
 }
 
+/// The cells of the stencils of two disks in interior cells `ca` and
+/// `cb = ca + dx + dy nx` (|dx|, |dy| <= 1), as wrapping offsets: those
+/// both stencils hold (from `ca`), and those only one holds (from `ca`,
+/// from `cb`).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct PairStencil {
+    pub shared: [u32; 9],
+    pub n_shared: usize,
+    pub only_a: [u32; 5],
+    pub n_a: usize,
+    pub only_b: [u32; 5],
+    pub n_b: usize,
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct Grid {
     pub nx: u32,
@@ -104,6 +118,36 @@ impl Grid {
             }
         }
         (Vec2::new(lo_x, lo_y), Vec2::new(hi_x, hi_y))
+    }
+
+    /// The pair stencils, indexed by `3 (dx + 1) + (dy + 1)`.
+    pub fn pair_stencils(&self) -> [PairStencil; 9] {
+        let nx = i64::from(self.nx);
+        let off = |ox: i64, oy: i64| (ox + oy * nx) as u32;
+        let mut out = [PairStencil::default(); 9];
+        for dx in -1..=1_i64 {
+            for dy in -1..=1_i64 {
+                let p = &mut out[(3 * (dx + 1) + (dy + 1)) as usize];
+                for oy in -1..=1_i64 {
+                    for ox in -1..=1_i64 {
+                        // (ox, oy) from a; (ox - dx, oy - dy) from b.
+                        if (ox - dx).abs() <= 1 && (oy - dy).abs() <= 1 {
+                            p.shared[p.n_shared] = off(ox, oy);
+                            p.n_shared += 1;
+                        } else {
+                            p.only_a[p.n_a] = off(ox, oy);
+                            p.n_a += 1;
+                        }
+                        // (ox, oy) from b; (ox + dx, oy + dy) from a.
+                        if (ox + dx).abs() > 1 || (oy + dy).abs() > 1 {
+                            p.only_b[p.n_b] = off(ox, oy);
+                            p.n_b += 1;
+                        }
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// The head of a cell's list.

@@ -6,7 +6,7 @@ use edisks_events::{CalendarQueue, Event, LazyScheduler, NO_PARTNER, Popped};
 use edisks_geometry::{Field, Vec2, time_to_contact_disk_disk};
 
 use crate::boundary::Boundary;
-use crate::cells::{Grid, Neighbour};
+use crate::cells::{Grid, Neighbour, PairStencil};
 use crate::disks::{BestPair, Disk, Disks, NONE};
 use crate::exit::cell_exit;
 use crate::kind::Kind;
@@ -48,6 +48,8 @@ pub(crate) struct System<F: Field, B: Boundary, C: CollisionRule, O: Observer> {
     scratch_r: Vec<Vec2>,
     scratch_v: Vec<Vec2>,
     scratch_img: Vec<i64>,
+    /// `grid.pair_stencils()`, for predicting the two disks of a collision.
+    pair_stencils: [PairStencil; 9],
 }
 
 impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
@@ -66,6 +68,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
     ) -> Self {
         let n = disks.len();
         let sched = LazyScheduler::new(n, CalendarQueue::new());
+        let pair_stencils = grid.pair_stencils();
         System {
             field,
             boundary,
@@ -89,6 +92,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             scratch_r: Vec::new(),
             scratch_v: Vec::new(),
             scratch_img: Vec::new(),
+            pair_stencils,
         }
     }
 
@@ -143,6 +147,86 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                 *horizon = t;
             }
         }
+    }
+
+    /// [`Self::scan_cell`] for two disks `a` and `b` at once, both with
+    /// state time `t0` (the two of a collision just processed), neither
+    /// shifted: each candidate is moved to `t0` once for both. The
+    /// arithmetic is that of `pair_time` (which moves the candidate, never
+    /// the disk at the later time), so the results are the same bits.
+    #[inline(always)]
+    fn scan_cell_pair(
+        &self,
+        a: &Disk,
+        b: &Disk,
+        cell: u32,
+        best: &mut [BestPair; 2],
+        h: &mut [f64; 2],
+    ) {
+        let t0 = a.t;
+        let disks = &self.disks.d[..];
+        let mut j = self.grid.head(cell);
+        while j != NONE {
+            let dj = &disks[j as usize];
+            if dj.t <= t0 {
+                let (rj, vj) = dj.at(&self.field, t0);
+                if let Some(t) = contact_from(t0, a.r - rj, a.v - vj, h[0]) {
+                    self.offer(t, j, &mut best[0], &mut h[0]);
+                }
+                if let Some(t) = contact_from(t0, b.r - rj, b.v - vj, h[1]) {
+                    self.offer(t, j, &mut best[1], &mut h[1]);
+                }
+            } else {
+                // Never seen (no state is later than now); kept exact anyway.
+                if let Some(t) = pair_time::<F, false>(&self.field, a, dj, Vec2::zeros(), h[0]) {
+                    self.offer(t, j, &mut best[0], &mut h[0]);
+                }
+                if let Some(t) = pair_time::<F, false>(&self.field, b, dj, Vec2::zeros(), h[1]) {
+                    self.offer(t, j, &mut best[1], &mut h[1]);
+                }
+            }
+            j = dj.next;
+        }
+    }
+
+    /// Predicts the two disks of a collision just processed: the same as
+    /// `predict(a); predict(b)` (the same bests, the same pushes in the
+    /// same order), with the cells their stencils share scanned once.
+    /// Contact puts their cells at most one apart in each direction.
+    #[inline(never)]
+    fn predict_pair(&mut self, a: u32, b: u32) {
+        let da = self.disks.d[a as usize];
+        let db = self.disks.d[b as usize];
+        let (ax, ay) = self.grid.coords(da.cell);
+        let (bx, by) = self.grid.coords(db.cell);
+        if !(self.grid.interior(ax, ay) && self.grid.interior(bx, by))
+            || ax.abs_diff(bx) > 1
+            || ay.abs_diff(by) > 1
+            || da.t != db.t
+        {
+            self.predict(a);
+            self.predict(b);
+            return;
+        }
+        let (wall_a, ha) = self.wall_and_exit(&da, ax, ay);
+        let (wall_b, hb) = self.wall_and_exit(&db, bx, by);
+        let mut best = [BestPair::NONE; 2];
+        let mut h = [ha, hb];
+        let p = &self.pair_stencils[(3 * (bx + 1 - ax) + (by + 1 - ay)) as usize];
+        let zero = Vec2::zeros();
+        for &o in &p.shared[..p.n_shared] {
+            self.scan_cell_pair(&da, &db, da.cell.wrapping_add(o), &mut best, &mut h);
+        }
+        for &o in &p.only_a[..p.n_a] {
+            let cell = da.cell.wrapping_add(o);
+            self.scan_cell::<false>(&da, cell, zero, &mut best[0], &mut h[0]);
+        }
+        for &o in &p.only_b[..p.n_b] {
+            let cell = db.cell.wrapping_add(o);
+            self.scan_cell::<false>(&db, cell, zero, &mut best[1], &mut h[1]);
+        }
+        self.commit(a, best[0], wall_a);
+        self.commit(b, best[1], wall_b);
     }
 
     /// Checks disk `di` against a list of cells with image shifts.
@@ -483,8 +567,15 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                 });
             }
         }
-        self.predict(a);
-        self.predict(b);
+        // Without a field a candidate's move is two multiply-adds, less than
+        // the bookkeeping of the shared scan (callgrind: +1.4 % per event
+        // in the elastic box); `NoField::g` is a constant, so this folds.
+        if self.field.g() == 0.0 {
+            self.predict(a);
+            self.predict(b);
+        } else {
+            self.predict_pair(a, b);
+        }
     }
 
     fn touch_wall(&mut self, i: u32, kind: Kind) {
