@@ -77,3 +77,49 @@ fn time_limit_is_met_exactly_even_when_stale_entries_precede_it() {
         assert_eq!(sim.time(), t, "overshot the limit at step {k}");
     }
 }
+
+/// Records the time of every sample, collision and wall contact in the
+/// order the engine reports them.
+#[derive(Default)]
+struct Chronicle {
+    times: Vec<(char, f64)>,
+}
+
+impl edisks_engine::Observer for Chronicle {
+    const WANTS_EVENTS: bool = true;
+    fn sample(&mut self, s: &edisks_engine::Snapshot<'_>) {
+        self.times.push(('s', s.time));
+    }
+    fn collision(&mut self, c: &edisks_engine::CollisionRecord) {
+        self.times.push(('c', c.time));
+    }
+    fn wall(&mut self, w: &edisks_engine::WallRecord) {
+        self.times.push(('w', w.time));
+    }
+}
+
+#[test]
+fn samples_due_before_an_event_are_taken_before_it() {
+    // Regression: with a stale queue entry at the head, the loop processed
+    // the next valid event and only then took the samples due before it,
+    // moving the disks it changed backwards along their new velocities.
+    // Sampling often in a dense inelastic column makes stale heads common.
+    let mut sim = build(&column(20.0, 10.0, 50.0, 0.9), None, Chronicle::default()).unwrap();
+    sim.advance(Limits {
+        max_events: 20_000,
+        ..Limits::default()
+    })
+    .unwrap();
+    sim.start_observing(0.003);
+    sim.advance(Limits {
+        max_events: 200_000,
+        ..Limits::default()
+    })
+    .unwrap();
+    let times = &sim.observer().times;
+    let samples = times.iter().filter(|(k, _)| *k == 's').count();
+    assert!(samples > 1000, "{samples} samples");
+    for w in times.windows(2) {
+        assert!(w[0].1 <= w[1].1, "{:?} reported before {:?}", w[0], w[1]);
+    }
+}
