@@ -721,7 +721,7 @@ pub fn report(
         pm(at(data, 188.7, "surface_height_rms"))
     );
     o.push_str(
-        "*Caveat*: the paper does not define h(x, t); ours is the observables crate's reading (per column of width d, cells averaged over 3 columns, the highest layer whose area fraction reaches half of A_max; docs/observables.md). S(k, ω) is computed from that field as drawn.\n\n",
+        "*Caveat*: the paper does not define h(x, t); ours is the observables crate's reading (per column of width d, cells averaged over 3 columns, the highest layer whose area fraction reaches half of A_max; docs/observables.md). S(k, ω) is computed from that field as drawn. Its peak is the largest cell of a single periodogram (no averaging over time segments or neighbouring frequencies), whose values scatter by their own size, and the spectrum is red (largest at the lowest frequencies): ω_max is therefore a noisy estimator that jumps between neighbouring Λ; the roughness is the steadier signal.\n\n",
     );
 
     // Fig. 15
