@@ -26,11 +26,9 @@ fn fig(name: &str, panels: Vec<Panel>, columns: usize, size: (u32, u32)) -> Figu
         panels,
         columns,
         panel_size: size,
-        // Thousands of disks, arrows or cells: the PNG says the same in a
-        // fraction of the bytes.
-        vector: !["fig02", "fig11", "fig12", "fig14-", "fig15", "fig17"]
-            .iter()
-            .any(|p| name.starts_with(p)),
+        // Every figure has its SVG too (disks, arrows and pattern cells
+        // make those of Figs. 2, 11, 12, 14, 15 and 17 1 to 3 MB each).
+        vector: true,
     }
 }
 
@@ -337,7 +335,7 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let Some(t) = table(g, "surface_pattern.csv") else {
             continue;
         };
-        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 250) else {
+        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 125) else {
             continue;
         };
         // Colour range: the central 96 % of the heights shown.
