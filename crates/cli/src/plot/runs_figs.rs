@@ -281,9 +281,17 @@ fn fig13(data: &SweepData) -> Option<Figure> {
 }
 
 /// A long table (time, x, value) as a grid: rows of equal time, columns by
-/// x, coarsened in time to at most `max_rows` rows (row means), first
-/// `t_span` of time only.
-fn grid(t: &Table, value: &str, width: f64, t_span: f64, max_rows: usize) -> Option<HeatPanel> {
+/// x, coarsened to at most `max_rows` rows and `max_cols` columns (cell
+/// means; a figure panel is ~600 pixels wide, so N_w = 1000 columns would
+/// only bloat the SVG), first `t_span` of time only.
+fn grid(
+    t: &Table,
+    value: &str,
+    width: f64,
+    t_span: f64,
+    max_rows: usize,
+    max_cols: usize,
+) -> Option<HeatPanel> {
     let (time, x, v) = (t.col("time")?, t.col("x")?, t.col(value)?);
     let t0 = *time.first()?;
     let mut times: Vec<f64> = Vec::new();
@@ -299,17 +307,20 @@ fn grid(t: &Table, value: &str, width: f64, t_span: f64, max_rows: usize) -> Opt
     let rows = times.iter().take_while(|&&tt| tt - t0 <= t_span).count();
     let merge = rows.div_ceil(max_rows).max(1);
     let ny = rows.div_ceil(merge);
-    let mut sum = vec![0.0; nx * ny];
-    let mut cnt = vec![0.0; nx * ny];
+    let merge_x = nx.div_ceil(max_cols.max(1)).max(1);
+    let n_cols = nx.div_ceil(merge_x);
+    let mut sum = vec![0.0; n_cols * ny];
+    let mut cnt = vec![0.0; n_cols * ny];
     let dx = width / nx as f64;
     for i in 0..(rows * nx).min(time.len()) {
         let row = i / nx / merge;
-        let col = ((x[i] / dx).floor() as usize).min(nx - 1);
+        let col = (((x[i] / dx).floor() as usize).min(nx - 1) / merge_x).min(n_cols - 1);
         if v[i].is_finite() {
-            sum[row * nx + col] += v[i];
-            cnt[row * nx + col] += 1.0;
+            sum[row * n_cols + col] += v[i];
+            cnt[row * n_cols + col] += 1.0;
         }
     }
+    let nx = n_cols;
     let values: Vec<f64> = sum
         .iter()
         .zip(&cnt)
@@ -335,7 +346,7 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         let Some(t) = table(g, "surface_pattern.csv") else {
             continue;
         };
-        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 125) else {
+        let Some(mut p) = grid(&t, "h", data.width(), 2000.0, 125, 400) else {
             continue;
         };
         // Colour range: the central 96 % of the heights shown.
@@ -363,12 +374,16 @@ pub fn hole_figure(data: &SweepData, name: &str, fig_no: u32, lambdas: &[f64]) -
         let Some(t) = table(g, "holes_pattern.csv") else {
             continue;
         };
-        let Some(mut p) = grid(&t, "hole", data.width(), 10240.0, 400) else {
+        let Some(mut p) = grid(&t, "hole", data.width(), 10240.0, 400, 400) else {
             continue;
         };
         p.binary = true;
         p.range = (0.0, 1.0);
-        p.title = format!("Fig. {fig_no}: {}, fluidized holes (black)", lam(l));
+        p.title = format!(
+            "Fig. {fig_no}: {}, N_w = {:.0}, fluidized holes (black)",
+            lam(l),
+            data.width()
+        );
         panels.push(Panel::Heat(p));
     }
     let n = panels.len();
