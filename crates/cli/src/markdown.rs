@@ -191,6 +191,27 @@ fn study(out: &mut String, data: &SweepData) {
         .iter()
         .filter_map(|r| r.scalars.get("collisions_per_particle").map(|v| v.0))
         .collect();
+    // (Lambda, collisions/s) of the slowest and the fastest point.
+    let rates: Vec<(f64, f64)> = data
+        .groups
+        .iter()
+        .flat_map(|g| {
+            g.runs.iter().filter_map(move |r| {
+                r.scalars
+                    .get("collisions_per_second")
+                    .map(|v| (g.lambda, v.0))
+            })
+        })
+        .collect();
+    let slowest = rates.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+    let fastest = rates.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    let extremes = match (slowest, fastest) {
+        (Some(s), Some(f)) => format!(
+            " (slowest at Λ = {:.1}, fastest at Λ = {:.1}; the rate includes every observable the point measures)",
+            s.0, f.0
+        ),
+        _ => String::new(),
+    };
     let total: f64 = wall.iter().sum();
     // Elapsed: from the earliest start (summary time minus its wall time)
     // to the last summary written.
@@ -248,7 +269,7 @@ fn study(out: &mut String, data: &SweepData) {
     );
     let _ = writeln!(
         out,
-        "- Cost on this machine (2 cores shared with other work, one point per core): {:.0} s elapsed for the sweep, {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point (sampling costs most at large Λ, where a fixed number of collisions spans the longest time). The paper's length would take about {:.0} core-hours at these speeds.",
+        "- Cost on this machine (2 cores shared with other work, one point per core): {:.0} s elapsed for the sweep, {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point{extremes}. The paper's length would take about {:.0} core-hours at these speeds.",
         elapsed,
         total,
         total / 3600.0,
