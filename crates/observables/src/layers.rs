@@ -94,16 +94,24 @@ impl LayerGrid {
             if area <= 0.0 {
                 continue;
             }
-            let idx = if self.periodic {
-                j.rem_euclid(self.cap as i64) as usize
-            } else if j < 0 {
-                0
-            } else if j as usize >= self.cap {
-                continue;
-            } else {
-                j as usize
-            };
-            f(idx, area);
+            if let Some(idx) = self.strip_index(j) {
+                f(idx, area);
+            }
+        }
+    }
+
+    /// The layer a strip `j` (from the floor, possibly negative or past the
+    /// cap) is booked into: wrapped if periodic, else strips below the floor
+    /// go to layer 0 and strips above the cap nowhere.
+    fn strip_index(&self, j: i64) -> Option<usize> {
+        if self.periodic {
+            Some(j.rem_euclid(self.cap as i64) as usize)
+        } else if j < 0 {
+            Some(0)
+        } else if j as usize >= self.cap {
+            None
+        } else {
+            Some(j as usize)
         }
     }
 }
@@ -194,16 +202,9 @@ mod tests {
             if area <= 0.0 {
                 continue;
             }
-            let idx = if g.periodic {
-                j.rem_euclid(g.cap as i64) as usize
-            } else if j < 0 {
-                0
-            } else if j as usize >= g.cap {
-                continue;
-            } else {
-                j as usize
-            };
-            out.push((idx, area));
+            if let Some(idx) = g.strip_index(j) {
+                out.push((idx, area));
+            }
         }
         out
     }
