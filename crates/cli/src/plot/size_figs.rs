@@ -43,7 +43,10 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
             &pts,
         ));
     }
-    for (beta, col) in [(0.85, 2), (0.82, 3)] {
+    // The paper's curves take the colours after those of the sizes.
+    let first = s.len();
+    for (k, beta) in [0.85, 0.82].into_iter().enumerate() {
+        let col = first + k;
         let law = TwoComponent {
             sigma_g: 0.048,
             x0_over_sigma_g: 1.7,
@@ -82,7 +85,7 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
         };
         out.push(Figure {
             name: "fig16-size-pdf".into(),
-            panels: vec![Panel::Xy(p), Panel::Xy(flatness_inset())],
+            panels: vec![Panel::Xy(p), Panel::Xy(flatness_inset(first))],
             columns: 2,
             panel_size: (1000, 720),
             vector: true,
@@ -100,11 +103,14 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
 }
 
 /// The inset of Fig. 16: the two-component law's flatness against the
-/// weight p for the paper's beta = 0.85 and 0.82 (x0/sigma_G = 1.7).
-fn flatness_inset() -> XyPanel {
-    let series = [(0.85, 2), (0.82, 3)]
+/// weight p for the paper's beta = 0.85 and 0.82 (x0/sigma_G = 1.7), in
+/// the colours of the main panel's curves (from `first_colour`).
+fn flatness_inset(first_colour: usize) -> XyPanel {
+    let series = [0.85, 0.82]
         .into_iter()
-        .map(|(beta, col)| {
+        .enumerate()
+        .map(|(k, beta)| {
+            let col = first_colour + k;
             let pts: Vec<(f64, f64)> = (1..=100)
                 .map(|i| i as f64 / 100.0)
                 .map(|p| (p, edisks_observables::flatness(1.7, beta, p)))
