@@ -14,6 +14,10 @@ use std::time::{Duration, Instant};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use edisks::engine::{Limits, Scene, Simulation, build};
 
+/// The allocator the `edisks` binary runs with.
+#[global_allocator]
+static ALLOC: edisks::memory::HugePageAlloc = edisks::memory::HugePageAlloc;
+
 fn column(lambda: f64) -> Scene {
     Scene::paper(lambda)
 }

@@ -29,6 +29,10 @@ use edisks::observables::{Observables, ObservablesSpec, SamplesOnly};
 mod effect_scenes;
 use effect_scenes::column;
 
+/// The allocator the `edisks` binary runs with.
+#[global_allocator]
+static ALLOC: edisks::memory::HugePageAlloc = edisks::memory::HugePageAlloc;
+
 const PER: u64 = 100_000;
 
 fn thermal() -> FloorSpec {

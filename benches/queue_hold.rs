@@ -11,6 +11,10 @@ use edisks::events::{CalendarQueue, Event, EventQueue, HeapQueue, NO_PARTNER};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+/// The allocator the `edisks` binary runs with.
+#[global_allocator]
+static ALLOC: edisks::memory::HugePageAlloc = edisks::memory::HugePageAlloc;
+
 /// Increments drawn in advance, used cyclically.
 const TABLE: usize = 1 << 16;
 

@@ -5,10 +5,12 @@
 //! `edisks::engine::...` with one dependency. The layers, top to bottom:
 //! observables (measurements), engine (scene, state, event loop), and the
 //! kernels geometry (flights, contact times), events (calendar queue) and
-//! bath (wall rules). The command-line program lives in `crates/cli`.
+//! bath (wall rules), over memory (prefetch and the huge-page allocator).
+//! The command-line program lives in `crates/cli`.
 
 pub use edisks_bath as bath;
 pub use edisks_engine as engine;
 pub use edisks_events as events;
 pub use edisks_geometry as geometry;
+pub use edisks_memory as memory;
 pub use edisks_observables as observables;

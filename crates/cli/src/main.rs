@@ -94,6 +94,11 @@ struct RunArgs {
     force: bool,
 }
 
+/// Large arrays on huge pages: +20-27 % events/s at 1e5-1e6 disks, nothing
+/// measurable below (docs/perf.md, "Memory at large N").
+#[global_allocator]
+static ALLOC: edisks_memory::HugePageAlloc = edisks_memory::HugePageAlloc;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let args = match cli.command {

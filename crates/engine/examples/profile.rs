@@ -13,6 +13,9 @@ use std::time::Instant;
 
 use edisks_engine::{Checkpoint, Limits, Scene, build, restore};
 
+#[global_allocator]
+static ALLOC: edisks_memory::HugePageAlloc = edisks_memory::HugePageAlloc;
+
 fn column(lambda: f64) -> Scene {
     Scene::paper(lambda)
 }

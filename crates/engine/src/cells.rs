@@ -156,6 +156,12 @@ impl Grid {
         self.head[cell as usize]
     }
 
+    /// Every cell's head, by cell index.
+    #[inline(always)]
+    pub fn heads(&self) -> &[u32] {
+        &self.head
+    }
+
     /// The head of a cell's list, to relink it.
     pub fn head_mut(&mut self, cell: u32) -> &mut u32 {
         &mut self.head[cell as usize]

@@ -6,15 +6,19 @@ use edisks_geometry::{Field, Vec2};
 pub(crate) const NONE: u32 = u32::MAX;
 
 /// The hot part of a disk: it was at `r` with velocity `v` at local time
-/// `t`; `next` links it into its cell's list. One 48-byte record, so a
-/// prediction touches one cache line per candidate.
+/// `t`; `next` links it into its cell's list; `best` is its kept pair. One
+/// 64-byte record aligned to a cache line, so a prediction touches one line
+/// per candidate and the disks of an event one line each (48-byte records
+/// straddled two lines every other disk, and `best` lay in a third).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub(crate) struct Disk {
     pub r: Vec2,
     pub v: Vec2,
     pub t: f64,
     pub next: u32,
     pub cell: u32,
+    pub best: BestPair,
 }
 
 impl Disk {
@@ -54,7 +58,6 @@ pub(crate) struct Disks {
     pub image: Vec<i64>,
     /// Previous disk in the cell list.
     pub prev: Vec<u32>,
-    pub best: Vec<BestPair>,
 }
 
 impl Disks {
@@ -68,11 +71,11 @@ impl Disks {
                     t: t[i],
                     next: NONE,
                     cell: cell[i],
+                    best: BestPair::NONE,
                 })
                 .collect(),
             image,
             prev: vec![NONE; n],
-            best: vec![BestPair::NONE; n],
         }
     }
 

@@ -21,6 +21,7 @@ mod error;
 mod exit;
 mod init;
 mod kind;
+mod lookahead;
 mod observer;
 mod presets;
 mod rules;

@@ -50,6 +50,8 @@ pub(crate) struct System<F: Field, B: Boundary, C: CollisionRule, O: Observer> {
     scratch_img: Vec<i64>,
     /// `grid.pair_stencils()`, for predicting the two disks of a collision.
     pair_stencils: [PairStencil; 9],
+    /// Whether to prefetch for the next events (large systems only).
+    lookahead: bool,
 }
 
 impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
@@ -93,6 +95,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             scratch_v: Vec::new(),
             scratch_img: Vec::new(),
             pair_stencils,
+            lookahead: n >= crate::lookahead::LOOKAHEAD_MIN_DISKS,
         }
     }
 
@@ -276,7 +279,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
     /// valid (its trajectory unchanged).
     fn predict_after_crossing(&mut self, i: u32, dx: i64, dy: i64) {
         let iu = i as usize;
-        let old = self.disks.best[iu];
+        let old = self.disks.d[iu].best;
         if old.partner != NONE && self.sched.counter(old.partner) != old.stamp {
             return self.predict(i);
         }
@@ -352,7 +355,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         if best.partner != NONE {
             best.stamp = self.sched.counter(best.partner);
         }
-        self.disks.best[i as usize] = best;
+        self.disks.d[i as usize].best = best;
         // One call site, so that the inlined push is not duplicated.
         let (t, partner, kind) = match other {
             Some((t, kind)) if t <= best.time => (t, NO_PARTNER, kind),
@@ -475,6 +478,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                     // backwards along their new velocities).
                     self.samples_until(ev.time);
                     self.now = self.now.max(ev.time);
+                    if self.lookahead {
+                        self.prefetch_upcoming();
+                    }
                     self.process(ev);
                     self.counters.events += 1;
                     if self.counters.events.is_multiple_of(COLLAPSE_WINDOW) {
@@ -768,7 +774,7 @@ fn contact_from(t0: f64, dr: Vec2, dv: Vec2, horizon: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::{Disk, NONE, pair_time};
+    use super::{BestPair, Disk, NONE, pair_time};
     use edisks_geometry::{Gravity, NoField, Vec2};
 
     /// A small deterministic generator (no dependency needed).
@@ -787,6 +793,7 @@ mod tests {
             t: if lcg(s) < 0.3 { 0.5 } else { lcg(s) },
             next: NONE,
             cell: 0,
+            best: BestPair::NONE,
         }
     }
 

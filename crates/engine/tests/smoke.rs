@@ -123,3 +123,11 @@ fn samples_due_before_an_event_are_taken_before_it() {
         assert!(w[0].1 <= w[1].1, "{:?} reported before {:?}", w[0], w[1]);
     }
 }
+
+/// Large systems prefetch for the next events (`lookahead.rs`, from 50,000
+/// disks): that path must stay exact too.
+#[test]
+fn large_box_with_lookahead_conserves_energy_and_never_overlaps() {
+    let mut sim = build(&elastic_box(60_000, 0.5), None, ()).unwrap();
+    run_audited(sim.as_mut(), 1e-12);
+}

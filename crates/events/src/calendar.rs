@@ -97,6 +97,10 @@ pub struct CalendarQueue<T> {
     stats: CalendarStats,
     /// Reused by rebuilds.
     scratch: Vec<Far>,
+    /// The prefetch walker: the node whose successor it fetches next (see
+    /// [`Self::walk_prefetch`]), and the virtual bucket it walks.
+    walker: u32,
+    walker_bucket: i64,
 }
 
 impl<T: Copy> Default for CalendarQueue<T> {
@@ -131,6 +135,8 @@ impl<T: Copy> CalendarQueue<T> {
             tuning: Tuning::default(),
             stats: CalendarStats::default(),
             scratch: Vec::new(),
+            walker: NIL,
+            walker_bucket: 0,
         };
         q.reset_tuning(false);
         q
@@ -234,13 +240,6 @@ impl<T: Copy> CalendarQueue<T> {
     fn load_cursor_bucket(&mut self) {
         let slot = self.slot(self.cursor);
         let mut cur = std::mem::replace(&mut self.heads[slot], NIL);
-        // Read a node of a bucket soon to be served, so that its cache miss
-        // overlaps with serving this one (a portable prefetch; ~12 % faster
-        // holds with 1e6 pending).
-        let soon = self.heads[self.slot(self.cursor.wrapping_add(PREFETCH_AHEAD))];
-        if soon != NIL {
-            std::hint::black_box(self.nodes[soon as usize].key);
-        }
         while cur != NIL {
             let n = &self.nodes[cur as usize];
             self.current.push(Far {
@@ -258,6 +257,31 @@ impl<T: Copy> CalendarQueue<T> {
             self.current.sort_unstable_by(|a, b| b.ascending(a));
             (k * k.ilog2() as usize) as u64
         };
+    }
+
+    /// One step of a walk along the lists of the buckets up to
+    /// `PREFETCH_AHEAD` ahead of the cursor, prefetching one node per pop:
+    /// loading a bucket reads every node in it, pushed long before and
+    /// cold at large sizes, and a walk one node per step keeps ahead of
+    /// that (about ten nodes per bucket, several pops per bucket). A hint
+    /// only: a walker led astray by recycled nodes fetches useless lines.
+    #[inline(always)]
+    fn walk_prefetch(&mut self) {
+        if let Some(n) = self.nodes.get(self.walker as usize) {
+            // Fetched one step ago, so this read should hit.
+            let next = n.next;
+            if let Some(m) = self.nodes.get(next as usize) {
+                edisks_memory::prefetch(m);
+            }
+            self.walker = next;
+        } else if self.walker_bucket.wrapping_sub(self.cursor) < PREFETCH_AHEAD {
+            self.walker_bucket = self.walker_bucket.max(self.cursor).wrapping_add(1);
+            let h = self.heads[self.slot(self.walker_bucket)];
+            if let Some(m) = self.nodes.get(h as usize) {
+                edisks_memory::prefetch(m);
+            }
+            self.walker = h;
+        }
     }
 
     /// Makes `current` or `late` hold the earliest entry, unless the queue
@@ -356,6 +380,7 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
         node.next = self.free;
         self.free = f.idx;
         let popped = (time_of(f.key), node.item);
+        self.walk_prefetch();
         self.len -= 1;
         let buckets = self.heads.len();
         if self.len * SHRINK_DIV < buckets && buckets > MIN_BUCKETS {
@@ -379,6 +404,14 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
         f.map(|f| time_of(f.key))
     }
 
+    /// From the cursor's sorted bucket only (entries pushed into it since,
+    /// in `late`, may come first: a hint, not the order).
+    #[inline(always)]
+    fn upcoming(&self, k: usize) -> Option<&T> {
+        let i = self.current.len().checked_sub(k + 1)?;
+        Some(&self.nodes[self.current[i].idx as usize].item)
+    }
+
     #[inline]
     fn len(&self) -> usize {
         self.len
@@ -396,6 +429,7 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
         self.far.clear();
         self.far_vbucket = i64::MAX;
         self.seq = 0;
+        self.walker = NIL;
         self.reset_tuning(false);
     }
 }

@@ -123,6 +123,13 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
         Some(Popped::Valid(event))
     }
 
+    /// Owner and partner of the entry `k` places after the earliest, if the
+    /// queue sees it cheaply (possibly stale: a hint for prefetching).
+    #[inline(always)]
+    pub fn upcoming(&self, k: usize) -> Option<(u32, u32)> {
+        self.queue.upcoming(k).map(|e| (e.owner, e.partner))
+    }
+
     /// Time of the earliest pending entry (possibly stale).
     #[inline]
     pub fn peek_time(&mut self) -> Option<f64> {

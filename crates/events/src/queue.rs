@@ -18,6 +18,13 @@ pub trait EventQueue<T: Copy> {
             _ => None,
         }
     }
+    /// The item of the entry `k` places after the earliest, if the queue
+    /// can see it without doing any work (a hint for prefetching what it
+    /// will need; `None` is always a correct answer, and the default).
+    fn upcoming(&self, k: usize) -> Option<&T> {
+        let _ = k;
+        None
+    }
     /// Number of entries pending.
     fn len(&self) -> usize;
     /// True when nothing is pending.

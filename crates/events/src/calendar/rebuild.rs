@@ -54,6 +54,8 @@ impl<T: Copy> CalendarQueue<T> {
         if let Some(first) = all.first() {
             self.cursor = self.vbucket(time_of(first.key));
         }
+        self.walker = NIL;
+        self.walker_bucket = self.cursor;
         // The cursor's bucket goes to `current` (latest first), the rest
         // where it belongs.
         let first_later = all.partition_point(|f| self.vbucket(time_of(f.key)) <= self.cursor);

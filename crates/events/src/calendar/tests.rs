@@ -294,3 +294,59 @@ fn steady_hold_does_not_allocate_nodes() {
 fn rejects_infinite_times() {
     CalendarQueue::new().push(f64::INFINITY, ());
 }
+
+#[test]
+fn upcoming_names_the_entries_popped_next_when_nothing_is_late() {
+    let mut q = CalendarQueue::new();
+    // Distinct pseudo-random times, none in the cursor's bucket at push
+    // time after the first (so `late` stays empty).
+    let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+    for i in 0..2000u32 {
+        x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        q.push(1.0 + (x >> 11) as f64 / (1u64 << 53) as f64 * 100.0, i);
+    }
+    let mut checked = 0;
+    while !q.is_empty() {
+        let ahead: Vec<u32> = (0..3).map_while(|k| q.upcoming(k).copied()).collect();
+        let late = !q.late.is_empty();
+        let (_, first) = q.pop().unwrap();
+        if late {
+            continue;
+        }
+        // upcoming(k) is the entry k places after the earliest.
+        if let Some(&a) = ahead.get(1) {
+            let popped_next = q.upcoming(0).copied();
+            assert_eq!(popped_next, Some(a), "after popping {first}");
+            checked += 1;
+        }
+        for &a in ahead.iter().skip(1) {
+            assert!(a != first);
+        }
+    }
+    // Buckets hold a few entries each, so only some pops see two ahead
+    // (235 of 2000 here); the test must have checked a good number.
+    assert!(checked > 100, "only {checked} checks");
+}
+
+#[test]
+fn prefetch_walker_survives_clear_and_rebuild() {
+    // The walker holds a node index across operations; a clear or rebuild
+    // must never leave it reading out of bounds.
+    let mut q = CalendarQueue::new();
+    for round in 0..3 {
+        for i in 0..5000u32 {
+            q.push(f64::from(i % 97) * 0.37 + f64::from(round), i);
+        }
+        for _ in 0..2500 {
+            q.pop();
+        }
+        q.check();
+        q.clear();
+        for i in 0..10u32 {
+            q.push(f64::from(i), i);
+        }
+        for _ in 0..10 {
+            q.pop();
+        }
+    }
+}
