@@ -69,7 +69,10 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         rebase_interval: f64,
     ) -> Self {
         let n = disks.len();
-        let sched = LazyScheduler::new(n, CalendarQueue::new());
+        // Room for the steady state's 1.1-1.5 entries per disk, so that the
+        // slab never grows by copying during a run (a copy of a large block
+        // briefly holds both: the peak memory per disk).
+        let sched = LazyScheduler::new(n, CalendarQueue::with_capacity(n + n / 2));
         let pair_stencils = grid.pair_stencils();
         System {
             field,
