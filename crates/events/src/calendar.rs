@@ -46,6 +46,14 @@ const NIL: u32 = u32::MAX;
 /// How many buckets ahead of the cursor a node is read early.
 const PREFETCH_AHEAD: i64 = 2;
 
+/// Pushes whose bucket link waits for its head's cache line.
+const PENDING: usize = 8;
+
+/// From this bucket count (512 KiB of heads, half the L2 of the machines
+/// measured) bucket links wait for their prefetched heads: below it the
+/// heads are in cache and the wait costs more than it saves (docs/perf.md).
+const DEFER_MIN_BUCKETS: usize = 1 << 17;
+
 /// The bucket count never drops below this.
 const MIN_BUCKETS: usize = 16;
 
@@ -101,6 +109,12 @@ pub struct CalendarQueue<T> {
     /// [`Self::walk_prefetch`]), and the virtual bucket it walks.
     walker: u32,
     walker_bucket: i64,
+    /// Entries placed in a bucket of the year but not linked into its list
+    /// yet, as (node, slot): see [`Self::place`].
+    pending: [(u32, usize); PENDING],
+    n_pending: usize,
+    /// Whether pushes defer their links (`heads.len() >= DEFER_MIN_BUCKETS`).
+    defer_links: bool,
 }
 
 impl<T: Copy> Default for CalendarQueue<T> {
@@ -137,6 +151,9 @@ impl<T: Copy> CalendarQueue<T> {
             scratch: Vec::new(),
             walker: NIL,
             walker_bucket: 0,
+            pending: [(NIL, 0); PENDING],
+            n_pending: 0,
+            defer_links: false,
         };
         q.reset_tuning(false);
         q
@@ -197,12 +214,26 @@ impl<T: Copy> CalendarQueue<T> {
     ///
     /// The common case, a bucket of the year ahead, is inlined into every
     /// push (a call cost about a fifth of a push); the heaps are not.
+    /// Linking the node into its bucket reads the bucket's head, a random
+    /// cache line at large sizes, so the link waits in `pending` (up to
+    /// `PENDING` pushes, or until a bucket is loaded or the calendar
+    /// rebuilt) while the line is prefetched. The lists are unsorted, so
+    /// the order of linking changes nothing that is popped.
     #[inline(always)]
     fn place(&mut self, f: Far, v: i64) {
         if v > self.cursor && self.ahead(v) < self.heads.len() as u64 {
             let slot = self.slot(v);
-            self.nodes[f.idx as usize].next = self.heads[slot];
-            self.heads[slot] = f.idx;
+            if self.defer_links {
+                if self.n_pending == PENDING {
+                    self.link_pending();
+                }
+                edisks_memory::prefetch(&self.heads[slot]);
+                self.pending[self.n_pending] = (f.idx, slot);
+                self.n_pending += 1;
+            } else {
+                self.nodes[f.idx as usize].next = self.heads[slot];
+                self.heads[slot] = f.idx;
+            }
             self.near_len += 1;
         } else {
             self.place_in_heap(f, v);
@@ -222,6 +253,16 @@ impl<T: Copy> CalendarQueue<T> {
         }
     }
 
+    /// Links the pending entries into their buckets' lists.
+    #[inline(always)]
+    fn link_pending(&mut self) {
+        for &(idx, slot) in &self.pending[..self.n_pending] {
+            self.nodes[idx as usize].next = self.heads[slot];
+            self.heads[slot] = idx;
+        }
+        self.n_pending = 0;
+    }
+
     /// Moves the far entries that the year now reaches into their buckets.
     fn pull_far(&mut self) {
         while !self.far.is_empty() && self.ahead(self.far_vbucket) < self.heads.len() as u64 {
@@ -238,6 +279,7 @@ impl<T: Copy> CalendarQueue<T> {
     /// Moves the list of the cursor's bucket into `current` and sorts it.
     #[inline]
     fn load_cursor_bucket(&mut self) {
+        self.link_pending();
         let slot = self.slot(self.cursor);
         let mut cur = std::mem::replace(&mut self.heads[slot], NIL);
         while cur != NIL {
@@ -430,6 +472,7 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
         self.far_vbucket = i64::MAX;
         self.seq = 0;
         self.walker = NIL;
+        self.n_pending = 0;
         self.reset_tuning(false);
     }
 }

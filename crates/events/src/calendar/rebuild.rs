@@ -13,6 +13,7 @@ impl<T: Copy> CalendarQueue<T> {
     pub(super) fn rebuild(&mut self, buckets: usize) {
         debug_assert!(buckets.is_power_of_two());
         self.stats.rebuilds += 1;
+        self.link_pending();
 
         let mut all = std::mem::take(&mut self.scratch);
         all.clear();
@@ -49,6 +50,7 @@ impl<T: Copy> CalendarQueue<T> {
         self.heads.clear();
         self.heads.resize(buckets, NIL);
         self.mask = buckets as u64 - 1;
+        self.defer_links = buckets >= super::DEFER_MIN_BUCKETS;
         self.near_len = 0;
         self.far_vbucket = i64::MAX;
         if let Some(first) = all.first() {

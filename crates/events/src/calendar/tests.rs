@@ -7,7 +7,12 @@ impl<T: Copy> CalendarQueue<T> {
     /// Panics unless every structural invariant holds.
     fn check(&self) {
         let vb = |key| self.vbucket(time_of(key));
-        let mut near = 0;
+        let mut near = self.n_pending;
+        for &(idx, slot) in &self.pending[..self.n_pending] {
+            let v = vb(self.nodes[idx as usize].key);
+            assert_eq!(self.slot(v), slot, "pending entry for the wrong bucket");
+            assert!(v > self.cursor, "pending entry before the cursor");
+        }
         for (slot, &head) in self.heads.iter().enumerate() {
             let mut cur = head;
             while cur != NIL {
