@@ -355,3 +355,39 @@ fn prefetch_walker_survives_clear_and_rebuild() {
         }
     }
 }
+
+#[test]
+fn deferred_links_at_large_sizes_keep_the_heap_order() {
+    // Enough entries for 2^17 buckets and more, where pushes defer their
+    // bucket links: a hold model (pop one, push one later) against the heap.
+    let mut c = CalendarQueue::new();
+    let mut h = HeapQueue::new();
+    let mut x = 0x2545_f491_4f6c_dd1d_u64;
+    let mut draw = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for i in 0..200_000u32 {
+        let t = 10.0 * draw();
+        c.push(t, i);
+        h.push(t, i);
+    }
+    assert!(c.defer_links, "{} buckets", c.heads.len());
+    c.check();
+    for k in 0..300_000u32 {
+        let (t, i) = h.pop().unwrap();
+        assert_eq!(c.pop(), Some((t, i)));
+        let later = t + 10.0 * draw();
+        c.push(later, i);
+        h.push(later, i);
+        if k % 50_000 == 0 {
+            c.check();
+        }
+    }
+    while let Some(e) = h.pop() {
+        assert_eq!(c.pop(), Some(e));
+    }
+    assert_eq!(c.pop(), None);
+}
