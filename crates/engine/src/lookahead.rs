@@ -2,12 +2,15 @@
 //! a few dozen cache lines at random in memory, and each read waits for
 //! DRAM unless it was asked for early.
 //!
-//! A three-stage pipeline over the next three queue entries, one stage each
-//! per event: the disk records of the entry three ahead, the cell heads of
-//! the stencil of the entry two ahead (its record arrived one event ago),
-//! and the first disk of each stencil cell of the next entry (its heads
-//! arrived one event ago). Stale entries waste a prefetch, nothing else:
-//! no value read here decides anything.
+//! A three-stage pipeline over the next three queue entries, one step of
+//! each stage per event, each stage reading only lines the stage before
+//! it fetched one event earlier: the disk records and event counters of
+//! the two disks of the entry three ahead; the cell heads of the owner's
+//! 3 x 3 stencil two ahead; the first disk of each of those cells for the
+//! next entry. Stale entries waste a prefetch, nothing else: no value read
+//! here decides anything. Deeper or wider (a fourth stage for second
+//! disks, the partner's stencil too, or every stage one entry further
+//! ahead) measured slower: docs/perf.md.
 
 use edisks_events::NO_PARTNER;
 use edisks_geometry::Field;
@@ -20,7 +23,7 @@ use crate::rules::CollisionRule;
 use crate::system::System;
 
 /// Systems smaller than this fit in the caches and skip the pipeline
-/// (measured: docs/perf.md, "Memory at large N").
+/// (measured: docs/perf.md, "Session 3: memory at large N").
 pub(crate) const LOOKAHEAD_MIN_DISKS: usize = 50_000;
 
 impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
@@ -30,30 +33,48 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         let d = &self.disks.d[..];
         if let Some((o, p)) = self.sched.upcoming(2) {
             prefetch(&d[o as usize]);
+            self.sched.prefetch_counter(o);
             if p != NO_PARTNER {
                 prefetch(&d[p as usize]);
+                self.sched.prefetch_counter(p);
             }
         }
-        let nx = self.grid.nx as usize;
         if let Some((o, _)) = self.sched.upcoming(1) {
-            let c = d[o as usize].cell as usize;
-            for row in [c.wrapping_sub(nx), c, c.wrapping_add(nx)] {
+            self.for_stencil_rows(o, |row| {
                 if let Some(h) = self.grid.heads().get(row) {
                     prefetch(h);
                 }
-            }
+            });
         }
         if let Some((o, _)) = self.sched.upcoming(0) {
-            let c = d[o as usize].cell as usize;
-            for row in [c.wrapping_sub(nx), c, c.wrapping_add(nx)] {
-                for cell in [row.wrapping_sub(1), row, row.wrapping_add(1)] {
-                    if let Some(&h) = self.grid.heads().get(cell)
-                        && h != NONE
-                    {
-                        prefetch(&d[h as usize]);
-                    }
+            self.for_stencil_cells(o, |h| prefetch(&d[h as usize]));
+        }
+    }
+
+    /// Calls `f` with the middle cell of each stencil row of disk `o` (a
+    /// row's three heads share a line but at its ends).
+    #[inline(always)]
+    fn for_stencil_rows(&self, o: u32, mut f: impl FnMut(usize)) {
+        let nx = self.grid.nx as usize;
+        let c = self.disks.d[o as usize].cell as usize;
+        for row in [c.wrapping_sub(nx), c, c.wrapping_add(nx)] {
+            f(row);
+        }
+    }
+
+    /// Calls `f` with the head disk of each non-empty stencil cell of disk
+    /// `o`.
+    #[inline(always)]
+    fn for_stencil_cells(&self, o: u32, mut f: impl FnMut(u32)) {
+        let heads = self.grid.heads();
+        self.for_stencil_rows(o, |row| {
+            for cell in [row.wrapping_sub(1), row, row.wrapping_add(1)] {
+                if let Some(&h) = heads.get(cell)
+                    && h != NONE
+                {
+                    f(h);
                 }
             }
-        }
+        });
     }
 }

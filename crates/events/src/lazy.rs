@@ -142,6 +142,15 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
         self.counters[particle as usize]
     }
 
+    /// Asks for the cache line of `particle`'s counter (a hint, for an
+    /// event about to be popped; see `edisks_memory::prefetch`).
+    #[inline(always)]
+    pub fn prefetch_counter(&self, particle: u32) {
+        if let Some(c) = self.counters.get(particle as usize) {
+            edisks_memory::prefetch(c);
+        }
+    }
+
     /// All counters (for checkpoints).
     pub fn counters(&self) -> &[u32] {
         &self.counters
