@@ -70,6 +70,7 @@ fn main() {
                 None => restore(&scene, &ck, ()).expect("restore"),
             };
             let c0 = sim.counters();
+            let q0 = sim.queue_counts();
             let t = Instant::now();
             sim.advance(Limits {
                 max_events: events,
@@ -82,9 +83,10 @@ fn main() {
             let col = (c1.collisions - c0.collisions) as f64;
             let cross = (c1.cell_crossings - c0.cell_crossings) as f64;
             let floor = (c1.floor_hits - c0.floor_hits) as f64;
-            let stale = (c1.stale - c0.stale) as f64;
+            let q1 = sim.queue_counts();
+            let stale = (q1.dropped + q1.orphaned - q0.dropped - q0.orphaned) as f64;
             println!(
-                "{:.3e} events/s, {:.3e} collisions/s; per event: collisions {:.3}, crossings {:.3}, floor {:.3}, stale {:.3}; min pair {:.12}",
+                "{:.3e} events/s, {:.3e} collisions/s; per event: collisions {:.3}, crossings {:.3}, floor {:.3}, stale (dropped + orphaned) {:.3}; min pair {:.12}",
                 ev / dt,
                 col / dt,
                 col / ev,

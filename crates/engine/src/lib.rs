@@ -39,5 +39,5 @@ pub use scene::{
     BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, RunSpec, Scene, StartKind, StartSpec,
     TopSpec,
 };
-pub use simulation::{Audit, Counters, Ledger, Limits, Simulation, Stop};
+pub use simulation::{Audit, Counters, Ledger, Limits, QueueCounts, Simulation, Stop};
 pub use validate::Resolved;

@@ -8,7 +8,7 @@ use crate::rules::CollisionRule;
 use crate::system::System;
 use crate::{
     Audit, CHECKPOINT_FORMAT, Checkpoint, Counters, DiskState, EngineError, Ledger, Limits,
-    Observer, SampleClock, Simulation, Stop, SystemInfo,
+    Observer, QueueCounts, SampleClock, Simulation, Stop, SystemInfo,
 };
 
 impl<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static> Simulation<O>
@@ -27,6 +27,13 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static> Simu
         let mut l = self.ledger;
         l.gravity_impulse = -(self.info.n as f64) * self.field.g() * self.time();
         l
+    }
+    fn queue_counts(&self) -> QueueCounts {
+        QueueCounts {
+            dropped: self.sched.dropped(),
+            orphaned: self.sched.orphaned(),
+            pending: self.sched.len() as u64,
+        }
     }
     fn advance(&mut self, limits: Limits) -> Result<Stop, EngineError> {
         self.run(limits)

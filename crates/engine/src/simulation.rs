@@ -20,10 +20,23 @@ pub struct Counters {
     pub cell_crossings: u64,
     /// Collisions made elastic by the TC guard.
     pub tc_activations: u64,
-    /// Stale queue entries dropped or re-predicted.
-    pub stale: u64,
     /// Time-origin re-basings.
     pub rebases: u64,
+}
+
+/// The event queue's own work since this process built or restored the
+/// system. Not part of the trajectory, and not in checkpoints: a restored
+/// run starts from a fresh queue, so it counts differently from an
+/// uninterrupted one while the trajectories agree bit for bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct QueueCounts {
+    /// Entries popped and dropped because their owner had changed since.
+    pub dropped: u64,
+    /// Entries popped whose partner alone had changed (the owner was
+    /// predicted anew).
+    pub orphaned: u64,
+    /// Entries pending now, stale ones included.
+    pub pending: u64,
 }
 
 /// Exact energy and momentum accounts since the start of the run.
@@ -109,6 +122,8 @@ pub trait Simulation<O: Observer>: Send {
     fn counters(&self) -> Counters;
     /// Energy and momentum accounts.
     fn ledger(&self) -> Ledger;
+    /// The event queue's work (diagnostics; see [`QueueCounts`]).
+    fn queue_counts(&self) -> QueueCounts;
     /// Runs events until a limit is reached.
     fn advance(&mut self, limits: Limits) -> Result<Stop, EngineError>;
     /// Starts feeding the observer: samples every `interval` from now on

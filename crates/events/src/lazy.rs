@@ -51,6 +51,8 @@ pub enum Popped<K: Copy> {
 pub struct LazyScheduler<K: Copy, Q: EventQueue<Event<K>>> {
     queue: Q,
     counters: Vec<u32>,
+    dropped: u64,
+    orphaned: u64,
     _kind: PhantomData<K>,
 }
 
@@ -61,6 +63,8 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
         Self {
             queue,
             counters: vec![0; n],
+            dropped: 0,
+            orphaned: 0,
             _kind: PhantomData,
         }
     }
@@ -110,11 +114,13 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
     pub fn pop_not_after(&mut self, limit: f64) -> Option<Popped<K>> {
         let (_, mut event) = self.queue.pop_not_after(limit)?;
         while event.owner_stamp != self.counters[event.owner as usize] {
+            self.dropped += 1;
             event = self.queue.pop()?.1;
         }
         if event.partner != NO_PARTNER
             && event.partner_stamp != self.counters[event.partner as usize]
         {
+            self.orphaned += 1;
             return Some(Popped::Orphaned {
                 time: event.time,
                 owner: event.owner,
@@ -134,6 +140,16 @@ impl<K: Copy, Q: EventQueue<Event<K>>> LazyScheduler<K, Q> {
     #[inline]
     pub fn peek_time(&mut self) -> Option<f64> {
         self.queue.peek_time()
+    }
+
+    /// Stale entries popped and dropped since this scheduler was made.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+
+    /// Entries popped as [`Popped::Orphaned`] since this scheduler was made.
+    pub fn orphaned(&self) -> u64 {
+        self.orphaned
     }
 
     /// The counter of `particle`.
@@ -243,6 +259,8 @@ mod tests {
         assert_eq!(s.pop(), None);
         assert!(s.is_empty());
         assert_eq!(s.counters(), &[1, 0, 0, 1]);
+        // Dropped: the entries of 0 (t = 1) and of 3 (t = 4).
+        assert_eq!((s.dropped(), s.orphaned()), (2, 2));
     }
 
     #[test]
