@@ -50,9 +50,11 @@ const PREFETCH_AHEAD: i64 = 2;
 const PENDING: usize = 8;
 
 /// From this bucket count (512 KiB of heads, half the L2 of the machines
-/// measured) bucket links wait for their prefetched heads: below it the
-/// heads are in cache and the wait costs more than it saves (docs/perf.md).
-const DEFER_MIN_BUCKETS: usize = 1 << 17;
+/// measured) the calendar is *large*: bucket links wait for their
+/// prefetched heads and pops walk the next buckets' lists ahead. Below it
+/// all of that is in cache and the prefetching costs more than it saves
+/// (docs/perf.md, session 3).
+const LARGE_BUCKETS: usize = 1 << 17;
 
 /// The bucket count never drops below this.
 const MIN_BUCKETS: usize = 16;
@@ -113,8 +115,8 @@ pub struct CalendarQueue<T> {
     /// yet, as (node, slot): see [`Self::place`].
     pending: [(u32, usize); PENDING],
     n_pending: usize,
-    /// Whether pushes defer their links (`heads.len() >= DEFER_MIN_BUCKETS`).
-    defer_links: bool,
+    /// `heads.len() >= LARGE_BUCKETS`: pushes defer their links, pops walk.
+    large: bool,
 }
 
 impl<T: Copy> Default for CalendarQueue<T> {
@@ -153,7 +155,7 @@ impl<T: Copy> CalendarQueue<T> {
             walker_bucket: 0,
             pending: [(NIL, 0); PENDING],
             n_pending: 0,
-            defer_links: false,
+            large: false,
         };
         q.reset_tuning(false);
         q
@@ -223,7 +225,7 @@ impl<T: Copy> CalendarQueue<T> {
     fn place(&mut self, f: Far, v: i64) {
         if v > self.cursor && self.ahead(v) < self.heads.len() as u64 {
             let slot = self.slot(v);
-            if self.defer_links {
+            if self.large {
                 if self.n_pending == PENDING {
                     self.link_pending();
                 }
@@ -422,7 +424,9 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
         node.next = self.free;
         self.free = f.idx;
         let popped = (time_of(f.key), node.item);
-        self.walk_prefetch();
+        if self.large {
+            self.walk_prefetch();
+        }
         self.len -= 1;
         let buckets = self.heads.len();
         if self.len * SHRINK_DIV < buckets && buckets > MIN_BUCKETS {

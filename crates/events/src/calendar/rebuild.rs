@@ -50,7 +50,7 @@ impl<T: Copy> CalendarQueue<T> {
         self.heads.clear();
         self.heads.resize(buckets, NIL);
         self.mask = buckets as u64 - 1;
-        self.defer_links = buckets >= super::DEFER_MIN_BUCKETS;
+        self.large = buckets >= super::LARGE_BUCKETS;
         self.near_len = 0;
         self.far_vbucket = i64::MAX;
         if let Some(first) = all.first() {

@@ -337,12 +337,14 @@ fn upcoming_names_the_entries_popped_next_when_nothing_is_late() {
 fn prefetch_walker_survives_clear_and_rebuild() {
     // The walker holds a node index across operations; a clear or rebuild
     // must never leave it reading out of bounds.
+    // (It walks only in a large calendar: 2^17 buckets and more.)
     let mut q = CalendarQueue::new();
     for round in 0..3 {
-        for i in 0..5000u32 {
-            q.push(f64::from(i % 97) * 0.37 + f64::from(round), i);
+        for i in 0..150_000u32 {
+            q.push(f64::from(i % 997) * 0.037 + f64::from(round), i);
         }
-        for _ in 0..2500 {
+        assert!(q.large);
+        for _ in 0..75_000 {
             q.pop();
         }
         q.check();
@@ -374,7 +376,7 @@ fn deferred_links_at_large_sizes_keep_the_heap_order() {
         c.push(t, i);
         h.push(t, i);
     }
-    assert!(c.defer_links, "{} buckets", c.heads.len());
+    assert!(c.large, "{} buckets", c.heads.len());
     c.check();
     for k in 0..300_000u32 {
         let (t, i) = h.pop().unwrap();
