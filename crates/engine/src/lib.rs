@@ -8,7 +8,8 @@
 //! disk, keeps exact energy and momentum ledgers, and can audit itself and
 //! checkpoint its exact state for a bit-identical continuation. It composes
 //! geometry (flights, contact times), events (the calendar queue) and bath
-//! (walls, the generator). It never touches files, terminals or plots, and
+//! (walls, the generator), and at large N asks memory to prefetch what the
+//! next events will read. It never touches files, terminals or plots, and
 //! talks to measurements only through the [`Observer`] hooks.
 
 mod audit;

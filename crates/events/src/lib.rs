@@ -8,7 +8,9 @@
 //! [`LazyScheduler`] stamps each event with the event counters of its
 //! particles when it is scheduled and never hands back one whose counters have
 //! changed since. It knows no physics: particles are `u32` indices and an
-//! event's kind is an opaque `Copy` payload.
+//! event's kind is an opaque `Copy` payload. A large calendar prefetches its
+//! next buckets' entries and its bucket heads (through the memory crate);
+//! hints only, they never change what is popped.
 
 mod calendar;
 mod heap;
