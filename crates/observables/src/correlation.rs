@@ -242,10 +242,18 @@ impl Accumulator for VelocityCorrelation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::{gaussian, rng, uniform_open};
-    use edisks_engine::SystemInfo;
+    use crate::testutil::{column_info, gaussian, rng, uniform_open};
     use edisks_geometry::Vec2;
     use std::f64::consts::TAU;
+
+    /// Layers one diameter thick in an open column.
+    fn unit_layers() -> LayerGrid {
+        LayerGrid {
+            thickness: 1.0,
+            cap: 100,
+            periodic: false,
+        }
+    }
 
     /// The pair sums as first written: the modulo per pair, every pair
     /// (a, b > a) of a layer in disk order, all samples in one block.
@@ -315,20 +323,8 @@ mod tests {
         dr: f64,
         layers: usize,
     ) -> Vec<Vec<[f64; 2]>> {
-        let info = SystemInfo {
-            n: snaps[0].0.len(),
-            width,
-            height: f64::INFINITY,
-            g: 0.01,
-            diameter: 1.0,
-            mass: 1.0,
-            periodic_y: false,
-        };
-        let grid = LayerGrid {
-            thickness: 1.0,
-            cap: 100,
-            periodic: false,
-        };
+        let info = column_info(snaps[0].0.len(), width);
+        let grid = unit_layers();
         let mut c = VelocityCorrelation::new(grid, width, dr, layers as f64, &[], 1 << 20);
         let images = vec![0i64; info.n];
         for (t, (pos, vel)) in snaps.iter().enumerate() {
@@ -401,20 +397,8 @@ mod tests {
         let n = 20;
         let k = TAU / width;
         let amp = 0.7;
-        let info = SystemInfo {
-            n,
-            width,
-            height: f64::INFINITY,
-            g: 0.01,
-            diameter: 1.0,
-            mass: 1.0,
-            periodic_y: false,
-        };
-        let grid = LayerGrid {
-            thickness: 1.0,
-            cap: 100,
-            periodic: false,
-        };
+        let info = column_info(n, width);
+        let grid = unit_layers();
         // dr = 0.37 keeps the integer distances off the bin edges.
         let mut c = VelocityCorrelation::new(grid, width, 0.37, 1.0, &[0.5], 4);
         let mut r = rng(9);

@@ -396,22 +396,10 @@ impl Accumulator for Profiles {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::{gaussian, laplace, rng};
+    use crate::testutil::{column_info, gaussian, laplace, rng};
     use edisks_engine::SystemInfo;
     use edisks_geometry::Vec2;
     use std::f64::consts::PI;
-
-    fn info(n: usize, width: f64) -> SystemInfo {
-        SystemInfo {
-            n,
-            width,
-            height: f64::INFINITY,
-            g: 0.01,
-            diameter: 1.0,
-            mass: 1.0,
-            periodic_y: false,
-        }
-    }
 
     fn grid() -> LayerGrid {
         LayerGrid {
@@ -456,7 +444,7 @@ mod tests {
         for i in 0..10 {
             pos.push(Vec2::new(i as f64 + 0.25, 3.0));
         }
-        let inf = info(pos.len(), width);
+        let inf = column_info(pos.len(), width);
         let vel: Vec<Vec2> = (0..pos.len())
             .map(|i| Vec2::new(0.1 * (i % 3) as f64 - 0.1, 0.2))
             .collect();
@@ -498,7 +486,7 @@ mod tests {
         let width = 100.0;
         let n = 100;
         let pos: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f64, 0.5)).collect();
-        let inf = info(n, width);
+        let inf = column_info(n, width);
         // Base blocks of one sample: 4000 blocks, so the plateau rule's
         // block (32 samples, 125 blocks) leaves a 6% noise on the error.
         let mut p = Profiles::new(grid(), width, 0.5, 1, search());
@@ -541,7 +529,7 @@ mod tests {
             Vec2::new(3.0, 0.5),
         ];
         let vel = [Vec2::new(0.0, 0.0); 4];
-        let inf = info(4, width);
+        let inf = column_info(4, width);
         let g = LayerGrid {
             thickness: 1.0,
             cap: 10,
@@ -561,7 +549,7 @@ mod tests {
     #[test]
     fn late_layers_are_backfilled_with_zeros() {
         let width = 2.0;
-        let inf = info(1, width);
+        let inf = column_info(1, width);
         let mut p = Profiles::new(grid(), width, 0.5, 2, search());
         let vel = [Vec2::new(1.0, 0.0)];
         for t in 0..8 {

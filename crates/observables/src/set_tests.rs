@@ -10,15 +10,7 @@ use crate::testutil::{gaussian, rng, uniform_open};
 use crate::{Estimate, Observables, ObservablesError, ObservablesSpec, SamplesOnly};
 
 fn bed() -> SystemInfo {
-    SystemInfo {
-        n: 60,
-        width: 10.0,
-        height: f64::INFINITY,
-        g: 0.01,
-        diameter: 1.0,
-        mass: 1.0,
-        periodic_y: false,
-    }
+    crate::testutil::column_info(60, 10.0)
 }
 
 fn spec(toml_text: &str) -> ObservablesSpec {

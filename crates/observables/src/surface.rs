@@ -595,15 +595,7 @@ mod tests {
         // reference cuts every disk by every cell on its own (cells of
         // 0.7 x 0.45, so a disk spans up to 3 x 4 cells, some across x = 0).
         use crate::testutil::{rng, uniform_open};
-        let info = SystemInfo {
-            n: 60,
-            width: 14.0,
-            height: f64::INFINITY,
-            g: 0.01,
-            diameter: 1.0,
-            mass: 1.0,
-            periodic_y: false,
-        };
+        let info = crate::testutil::column_info(60, 14.0);
         let spec = SurfaceSpec {
             columns: Some(20),
             layer: Some(0.45),

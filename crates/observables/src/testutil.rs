@@ -1,5 +1,6 @@
 //! Synthetic draws for the tests (fixed seeds; no distribution crate).
 
+use edisks_engine::SystemInfo;
 use rand::{RngExt, SeedableRng};
 
 /// The generator of every test.
@@ -65,5 +66,19 @@ pub fn two_component(r: &mut Rng, sigma_g: f64, x0: f64, beta: f64, p: f64) -> f
         stretched(r, x0, beta)
     } else {
         sigma_g * gaussian(r)
+    }
+}
+
+/// An open column of `n` unit disks, `width` wide, under g = 0.01: the
+/// system most unit tests measure.
+pub fn column_info(n: usize, width: f64) -> SystemInfo {
+    SystemInfo {
+        n,
+        width,
+        height: f64::INFINITY,
+        g: 0.01,
+        diameter: 1.0,
+        mass: 1.0,
+        periodic_y: false,
     }
 }
