@@ -31,7 +31,7 @@ const CHUNK: u64 = 1 << 16;
 /// Options of `edisks run` that are not part of the scene.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
-    /// Print nothing but errors.
+    /// No progress lines (the result line still goes to stdout).
     pub quiet: bool,
     /// Checkpoint interval in wall seconds (overrides the scene's).
     pub checkpoint_seconds: Option<f64>,

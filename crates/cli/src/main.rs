@@ -79,7 +79,8 @@ struct RunArgs {
     /// (the value is TOML; a bare word is a string). Repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    /// Print nothing but errors.
+    /// No progress lines: stdout keeps the one result line, stderr only
+    /// errors.
     #[arg(long, short)]
     quiet: bool,
     /// Write DIR/checkpoint.json every S wall-clock seconds (overrides
