@@ -11,9 +11,11 @@
 //! - the list sizes (other anchors whose boxes come within one diameter)
 //!   against today's candidates (other disks in the 3 x 3 unit cells).
 //!
-//! Sampling misses excursions shorter than a step, so exits and crossings
-//! are lower bounds (by the calibration, a few per cent). docs/perf.md,
-//! "Session 4", has the numbers.
+//! Sampling misses excursions shorter than a step (so it undercounts),
+//! and its unit cells go on above the engine's grid, whose top row is one
+//! tall cell (so it overcounts there): by the calibration the sampled
+//! crossings come out within a few per cent of the engine's, 2-7 % high.
+//! docs/perf.md, "Session 4", has the numbers.
 
 use std::collections::HashMap;
 
