@@ -10,8 +10,10 @@
 //!   inelastic (r_w = 1) and specular floor (the same equilibrium);
 //! - inelasticity: the paper's column at Lambda = 250 with r = 1 and
 //!   r = 0.999;
-//! - TC guard: the paper's column (r = 0.9) without and with t_c = 1e-7
-//!   (the guard never acts at r = 0.9, it only books every collision);
+//! - TC guard: the paper's column (r = 0.9) without and with t_c = 1e-7,
+//!   both from one state: at r = 0.9 the guard almost never acts (once in
+//!   the 400 000 collisions of the relaxation), so the two run the same
+//!   trajectory and differ by the guard's bookkeeping on every collision;
 //! - observables: the paper's column at Lambda = 250 sampled every tau,
 //!   with the `()` observer, with `Observables` with nothing on, and with one
 //!   measurement on at a time.
@@ -151,16 +153,41 @@ fn inelasticity(c: &mut Criterion) {
     );
 }
 
+/// Both cases from one state: a guard that does not act leaves the
+/// trajectory unchanged, so the two run the same events bit for bit
+/// (checked here over ten timed stretches before timing) and differ only
+/// by the guard's bookkeeping.
 fn tc_guard(c: &mut Criterion) {
-    scenes(
-        c,
-        "effect_tc_guard",
-        &[
-            ("off", paper(0.9, None)),
-            ("tc_1e-7", paper(0.9, Some(1e-7))),
-        ],
-        100.0,
-    );
+    let (off, on) = (paper(0.9, None), paper(0.9, Some(1e-7)));
+    let ck_on = relaxed_state(&on, 100.0);
+    let ck_off = Checkpoint {
+        last_collision: None,
+        ..ck_on.clone()
+    };
+    {
+        let mut a = restore(&off, &ck_off, ()).expect("restore");
+        let mut b = restore(&on, &ck_on, ()).expect("restore");
+        let acted = b.counters().tc_activations;
+        for sim in [&mut a, &mut b] {
+            sim.advance(Limits {
+                max_events: 10 * PER,
+                ..Limits::default()
+            })
+            .expect("run");
+        }
+        assert_eq!(b.counters().tc_activations, acted, "the guard acted");
+        assert_eq!(
+            a.checkpoint().disks,
+            b.checkpoint().disks,
+            "trajectories differ"
+        );
+    }
+    let mut g = group(c, "effect_tc_guard");
+    let mut sim = restore(&off, &ck_off, ()).expect("restore");
+    time_events(&mut g, BenchmarkId::from_parameter("off"), sim.as_mut());
+    let mut sim = restore(&on, &ck_on, ()).expect("restore");
+    time_events(&mut g, BenchmarkId::from_parameter("tc_1e-7"), sim.as_mut());
+    g.finish();
 }
 
 fn observables(c: &mut Criterion) {
