@@ -5,7 +5,8 @@
 //! `effects_count run DIR CASE EVENTS`: restores the case's state and runs
 //! EVENTS events inside `measured`, so that
 //! `valgrind --tool=callgrind --toggle-collect='*measured*'` counts only them.
-//! `effects_count list`: the case names.
+//! `effects_count list`: the case names (`paper_from_tc` is the paper
+//! scene run from `paper_tc`'s state: the guard's cost on one trajectory).
 
 use edisks::engine::{
     Checkpoint, FloorSpec, Limits, Observer, Scene, Simulation, TopSpec, build, restore,
@@ -57,6 +58,9 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     ]
 }
 
+/// The paper scene (no TC guard) run from the state of `paper_tc`.
+const PAPER_FROM_TC: &str = "paper_from_tc";
+
 /// Observable cases on the paper scene: name and spec (None: `()`).
 fn observable_cases() -> Vec<(&'static str, Option<ObservablesSpec>)> {
     let with = |f: fn(&mut ObservablesSpec)| {
@@ -105,10 +109,11 @@ fn report<O: Observer>(case: &str, sim: &mut dyn Simulation<O>, events: u64) {
     measured(sim, events);
     let c1 = sim.counters();
     println!(
-        "{case}: {} events, {} collisions, {} crossings",
+        "{case}: {} events, {} collisions, {} crossings, {} TC activations",
         c1.events - c0.events,
         c1.collisions - c0.collisions,
-        c1.cell_crossings - c0.cell_crossings
+        c1.cell_crossings - c0.cell_crossings,
+        c1.tc_activations - c0.tc_activations
     );
 }
 
@@ -124,6 +129,7 @@ fn main() {
             for (name, _) in scenes() {
                 println!("{name}");
             }
+            println!("{PAPER_FROM_TC}");
             for (name, _) in observable_cases() {
                 println!("{name}");
             }
@@ -150,6 +156,17 @@ fn main() {
             let events: u64 = a[4].parse().expect("events");
             if let Some((_, scene)) = scenes().into_iter().find(|(n, _)| *n == case) {
                 let mut sim = restore(&scene, &load(dir, case), ()).expect("restore");
+                return report(case, sim.as_mut(), events);
+            }
+            if case == PAPER_FROM_TC {
+                // The paper scene from paper_tc's state: where the guard does
+                // not act, the same trajectory as paper_tc, so the difference
+                // of the two counts is the guard's bookkeeping alone.
+                let ck = Checkpoint {
+                    last_collision: None,
+                    ..load(dir, "paper_tc")
+                };
+                let mut sim = restore(&scenes().remove(8).1, &ck, ()).expect("restore");
                 return report(case, sim.as_mut(), events);
             }
             let (_, spec) = observable_cases()
