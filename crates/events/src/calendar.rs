@@ -383,7 +383,10 @@ impl<T: Copy> EventQueue<T> for CalendarQueue<T> {
         self.seq += 1;
         let v = self.vbucket(time);
         if self.is_empty() {
+            // The walker follows the cursor, also when a refill after a
+            // clear starts it earlier than before.
             self.cursor = v;
+            self.walker_bucket = v;
         }
         let idx = self.alloc(key, seq, item);
         self.place(Far { key, seq, idx }, v);

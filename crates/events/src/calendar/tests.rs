@@ -393,3 +393,30 @@ fn deferred_links_at_large_sizes_keep_the_heap_order() {
     }
     assert_eq!(c.pop(), None);
 }
+
+#[test]
+fn prefetch_walker_restarts_after_a_clear_moves_time_back() {
+    // A run re-bases its time origin by clearing the queue and refilling it
+    // near time 0: the walker's bucket, left far ahead of the new cursor,
+    // must not keep it idle until the cursor catches up again.
+    let mut q = CalendarQueue::new();
+    for i in 0..150_000u32 {
+        q.push(1000.0 + f64::from(i % 997) * 0.037, i);
+    }
+    assert!(q.large);
+    for _ in 0..1000 {
+        q.pop();
+    }
+    q.clear();
+    // Fewer than the buckets kept, so no rebuild resets the walker.
+    for i in 0..100_000u32 {
+        q.push(f64::from(i % 997) * 0.037, i);
+    }
+    assert!(q.large);
+    q.pop();
+    let lead = q.walker_bucket.wrapping_sub(q.cursor);
+    assert!(
+        (0..=PREFETCH_AHEAD).contains(&lead),
+        "the walker stayed {lead} buckets ahead of the cursor after the clear"
+    );
+}
