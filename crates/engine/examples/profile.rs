@@ -5,7 +5,9 @@
 //! `profile relax box N CPP OUT.json`: the elastic periodic box at packing
 //! fraction 0.5. `profile run column LAMBDA|box N IN.json EVENTS`: restores
 //! the checkpoint and runs EVENTS events (the part to measure with
-//! `valgrind --tool=callgrind --toggle-collect='*advance*'`).
+//! `valgrind --tool=callgrind --toggle-collect='*sim_impl*::advance'`;
+//! `'*advance*'` would also match `CalendarQueue::advance` and switch
+//! counting off inside it).
 //! `profile fresh column LAMBDA|box N EVENTS`: builds from the lattice and
 //! runs EVENTS events, then prints the peak resident memory per disk.
 
