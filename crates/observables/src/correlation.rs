@@ -96,8 +96,18 @@ impl VelocityCorrelation {
         }
     }
 
+    /// Whether layer `j` is measured: below the tracking height, or the
+    /// layer of a requested height. Asked once per disk and sample, so not
+    /// through the map (whose keys are the same set: its layers above the
+    /// tracking height are those of `heights`), a search that cost a
+    /// quarter of the sample where many disks fly above the tracking
+    /// height (Lambda = 909: 0.25e6 of 0.93e6 instructions per sample).
     fn measured(&self, j: usize) -> bool {
-        j < self.tracked || self.layers.contains_key(&j)
+        j < self.tracked
+            || self
+                .heights
+                .iter()
+                .any(|&h| self.grid.of(h) == Layer::In(j))
     }
 
     /// The table of layer `j` under `name`, if measured and non-empty.
@@ -366,6 +376,36 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn a_requested_height_above_the_tracked_layers_is_measured_alone() {
+        // Layer 0 tracked, layer 2 requested (y = 2.5), layer 1 neither.
+        let width = 19.0;
+        let snaps = random_snapshots(90, 3, 5, 13, |u| width * u);
+        let info = column_info(90, width);
+        let mut c = VelocityCorrelation::new(unit_layers(), width, 1.0, 1.0, &[2.5], 1 << 20);
+        let images = vec![0i64; info.n];
+        for (t, (pos, vel)) in snaps.iter().enumerate() {
+            c.sample(&Snapshot {
+                time: t as f64,
+                index: t as u64,
+                positions: pos,
+                velocities: vel,
+                images: &images,
+                info: &info,
+            });
+        }
+        let want = brute_force(&snaps, width, 1.0, 3);
+        assert_eq!(c.layers.keys().copied().collect::<Vec<_>>(), vec![0, 2]);
+        for j in [0, 2] {
+            let got = &c.layers[&j].scratch;
+            assert!(
+                got.iter()
+                    .zip(&want[j])
+                    .all(|(g, w)| g[0].to_bits() == w[0].to_bits() && g[1] == w[1])
+            );
         }
     }
 

@@ -6,6 +6,7 @@
 //! here at report time.
 
 use std::collections::BTreeMap;
+use std::sync::OnceLock;
 
 use edisks_engine::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
 use serde::{Deserialize, Serialize};
@@ -50,6 +51,11 @@ pub struct Observables {
     holes: Option<Holes>,
     displacement: Option<Displacement>,
     current: Option<Current>,
+    /// The two PDF fits, once asked for since the last sample: the summary
+    /// and the tables both need them, and each fit costs as much as a few
+    /// hundred samples (1.6e9 instructions at Lambda = 909).
+    #[serde(skip)]
+    fits: OnceLock<Option<Fits>>,
 }
 
 /// The same observer with the event hooks compiled out
@@ -59,6 +65,7 @@ pub struct Observables {
 pub struct SamplesOnly(pub Observables);
 
 /// The two fits of the PDF at one layer.
+#[derive(Clone, Debug)]
 struct Fits {
     layer: usize,
     free: Option<FitResult>,
@@ -150,6 +157,7 @@ impl Observables {
                 .as_ref()
                 .map(|s| Displacement::new(s, info)),
             current: spec.current.as_ref().map(|s| Current::new(s, info)),
+            fits: OnceLock::new(),
         })
     }
 
@@ -168,7 +176,11 @@ impl Observables {
         self.profiles.as_ref()?.extremes().map(|x| x.amax_layer)
     }
 
-    fn fits(&self) -> Option<Fits> {
+    fn fits(&self) -> Option<&Fits> {
+        self.fits.get_or_init(|| self.fit_now()).as_ref()
+    }
+
+    fn fit_now(&self) -> Option<Fits> {
         if !self.spec.fit.enabled {
             return None;
         }
@@ -203,7 +215,7 @@ impl Observables {
             e.estimates(&mut out);
         }
         if let Some(f) = self.fits() {
-            self.fit_estimates(&f, &mut out);
+            self.fit_estimates(f, &mut out);
         }
         self.spatio_temporal(|a| a.estimates(&mut out));
         out
@@ -269,7 +281,7 @@ impl Observables {
             }
         }
         if let Some(f) = self.fits()
-            && let Some(t) = self.fit_table(&f)
+            && let Some(t) = self.fit_table(f)
         {
             out.push(t);
         }
@@ -362,6 +374,7 @@ impl Observer for Observables {
     const WANTS_EVENTS: bool = true;
 
     fn sample(&mut self, s: &Snapshot<'_>) {
+        self.fits.take();
         self.scalars.sample(s);
         if let Some(p) = &mut self.profiles {
             p.sample(s);

@@ -312,3 +312,33 @@ fn observers_are_send_and_static() {
     const { assert!(<Observables as Observer>::WANTS_EVENTS) };
     const { assert!(!<SamplesOnly as Observer>::WANTS_EVENTS) };
 }
+
+/// The fits are kept between the summary and the tables; a sample taken
+/// after them must drop them, or a report after more samples would show
+/// the fits of fewer.
+#[test]
+fn fits_kept_for_the_report_are_redone_after_a_sample() {
+    let info = bed();
+    let mut asked = Observables::new(&all_on(), &info).unwrap();
+    let mut fresh = Observables::new(&all_on(), &info).unwrap();
+    run(&mut asked, &info, 8, 0, 120);
+    run(&mut fresh, &info, 8, 0, 120);
+    let before = asked.estimates();
+    assert!(same(&before, &asked.estimates()), "asked twice");
+    run(&mut asked, &info, 9, 120, 200);
+    run(&mut fresh, &info, 9, 120, 200);
+    let (after, want) = (asked.estimates(), fresh.estimates());
+    assert!(same(&after, &want));
+    assert_ne!(
+        before["fit_fixed_sigma_g"].value.to_bits(),
+        after["fit_fixed_sigma_g"].value.to_bits(),
+        "the new samples should move the fit"
+    );
+    let fit_rows = |o: &Observables| {
+        o.tables()
+            .into_iter()
+            .find(|t| t.name == "vx_pdf_fit.csv")
+            .map(|t| t.rows)
+    };
+    assert_eq!(fit_rows(&asked), fit_rows(&fresh));
+}
