@@ -55,6 +55,13 @@ pub struct VelocityCorrelation {
     in_block: u64,
     blocks_done: u64,
     layers: BTreeMap<usize, LayerCorrelation>,
+    /// Every `stride`-th sample offered is used (absent in the state of a
+    /// run before the knob existed: 1).
+    #[serde(default = "one")]
+    stride: u64,
+    /// Samples offered so far, for the stride.
+    #[serde(default)]
+    seen: u64,
     /// Reused per-sample buffers of (x, v_x), indexed by layer.
     #[serde(skip)]
     members: Vec<Vec<(f64, f64)>>,
@@ -92,8 +99,16 @@ impl VelocityCorrelation {
             in_block: 0,
             blocks_done: 0,
             layers,
+            stride: 1,
+            seen: 0,
             members: Vec::new(),
         }
+    }
+
+    /// The same measurement from every `stride`-th sample only.
+    pub fn with_stride(mut self, stride: u64) -> Self {
+        self.stride = stride.max(1);
+        self
     }
 
     /// Whether layer `j` is measured: below the tracking height, or the
@@ -151,8 +166,17 @@ impl VelocityCorrelation {
     }
 }
 
+fn one() -> u64 {
+    1
+}
+
 impl Accumulator for VelocityCorrelation {
     fn sample(&mut self, s: &Snapshot<'_>) {
+        let take = self.seen.is_multiple_of(self.stride);
+        self.seen += 1;
+        if !take {
+            return;
+        }
         for m in &mut self.members {
             m.clear();
         }
@@ -407,6 +431,40 @@ mod tests {
                     .all(|(g, w)| g[0].to_bits() == w[0].to_bits() && g[1] == w[1])
             );
         }
+    }
+
+    #[test]
+    fn a_stride_uses_every_kth_sample_and_old_states_read_as_stride_one() {
+        let width = 21.0;
+        let snaps = random_snapshots(70, 2, 12, 14, |u| width * u);
+        let info = column_info(70, width);
+        let images = vec![0i64; info.n];
+        let feed = |c: &mut VelocityCorrelation, snaps: &[&(Vec<Vec2>, Vec<Vec2>)]| {
+            for (t, (pos, vel)) in snaps.iter().enumerate() {
+                c.sample(&Snapshot {
+                    time: t as f64,
+                    index: t as u64,
+                    positions: pos,
+                    velocities: vel,
+                    images: &images,
+                    info: &info,
+                });
+            }
+        };
+        let new = || VelocityCorrelation::new(unit_layers(), width, 1.0, 2.0, &[], 2);
+        let mut strided = new().with_stride(3);
+        feed(&mut strided, &snaps.iter().collect::<Vec<_>>());
+        // Samples 0, 3, 6, 9: two blocks of two.
+        let mut every = new();
+        feed(&mut every, &snaps.iter().step_by(3).collect::<Vec<_>>());
+        assert_eq!(strided.blocks_done, 2);
+        assert_eq!(strided.layers, every.layers);
+        // A state written before the knob existed has neither field.
+        let mut json = serde_json::to_value(&every).unwrap();
+        let map = json.as_object_mut().unwrap();
+        assert!(map.remove("stride").is_some() && map.remove("seen").is_some());
+        let old: VelocityCorrelation = serde_json::from_value(json).unwrap();
+        assert_eq!((old.stride, old.seen), (1, 0));
     }
 
     #[test]

@@ -134,6 +134,7 @@ impl Observables {
                 &c.heights,
                 spec.block,
             )
+            .with_stride(c.stride)
         });
         let events = spec.events.enabled.then(|| Events::new(system));
         let ts = &spec.time_series;

@@ -132,6 +132,10 @@ fn out_of_range_values_name_their_dotted_key() {
             "observables.velocity_correlation.bin_width",
         ),
         (
+            "[velocity_correlation]\nenabled = true\nstride = 0",
+            "observables.velocity_correlation.stride",
+        ),
+        (
             "[time_series]\nstride = 0",
             "observables.time_series.stride",
         ),

@@ -165,6 +165,10 @@ pub struct CorrelationSpec {
     pub max_height: Option<f64>,
     /// Extra heights whose layer's correlation is reported.
     pub heights: Vec<f64>,
+    /// Use every `stride`-th sample of the grid (the costliest measurement
+    /// per sample; docs/perf.md gives what a stride saves and costs in
+    /// error). Default 1.
+    pub stride: u64,
 }
 
 impl Default for CorrelationSpec {
@@ -174,6 +178,7 @@ impl Default for CorrelationSpec {
             bin_width: 1.0,
             max_height: None,
             heights: Vec::new(),
+            stride: 1,
         }
     }
 }
@@ -334,6 +339,13 @@ impl ObservablesSpec {
             positive("velocity_correlation.max_height", h)?;
         }
         heights("velocity_correlation.heights", &c.heights)?;
+        if c.stride == 0 {
+            return Err(out_of_range(
+                "velocity_correlation.stride",
+                0,
+                "an integer >= 1",
+            ));
+        }
         if self.time_series.stride == 0 {
             return Err(out_of_range("time_series.stride", 0, "an integer >= 1"));
         }
