@@ -9,7 +9,10 @@ use std::path::Path;
 use common::*;
 
 /// Long enough to be interrupted in either phase: a relaxation over several
-/// chunks of events, then a production over many more.
+/// chunks of events, then a production over many more. With a strided
+/// correlation, whose sample counter a checkpoint must keep (whether a
+/// kill lands off the stride depends on timing here; the observables'
+/// round-trip test checks the counter deterministically).
 fn long_scene() -> String {
     SMALL
         .replace(
@@ -21,6 +24,7 @@ fn long_scene() -> String {
             "production_collisions_per_particle = 2000",
         )
         .replace("sample_interval = 2.0", "sample_interval = 5.0")
+        + "\n[observables.velocity_correlation]\nenabled = true\nstride = 3\n"
 }
 
 fn reference(dir: &Path, scene: &Path) {

@@ -85,6 +85,7 @@ fn all_on() -> ObservablesSpec {
         [velocity_correlation]
         enabled = true
         heights = [0.5]
+        stride = 3
         [events]
         enabled = true
         [time_series]
