@@ -5,7 +5,8 @@
 //!
 //! Every layer below a tracking height is measured (H_Amax is known only
 //! at the end), plus the layers of requested heights: the cost per sample
-//! is the sum over measured layers of n_layer^2 / 2 pair visits.
+//! is the sum over measured layers of n_layer^2 / 2 pair visits, paid on
+//! every `stride`-th sample only (`with_stride`).
 
 // Index loops over small fixed-size arrays read like the formulas.
 #![allow(clippy::needless_range_loop)]
@@ -57,7 +58,7 @@ pub struct VelocityCorrelation {
     layers: BTreeMap<usize, LayerCorrelation>,
     /// Every `stride`-th sample offered is used (absent in the state of a
     /// run before the knob existed: 1).
-    #[serde(default = "one")]
+    #[serde(default = "default_stride")]
     stride: u64,
     /// Samples offered so far, for the stride.
     #[serde(default)]
@@ -166,7 +167,7 @@ impl VelocityCorrelation {
     }
 }
 
-fn one() -> u64 {
+fn default_stride() -> u64 {
     1
 }
 
