@@ -166,7 +166,11 @@ fn main() {
                     last_collision: None,
                     ..load(dir, "paper_tc")
                 };
-                let mut sim = restore(&scenes().remove(8).1, &ck, ()).expect("restore");
+                let (_, paper) = scenes()
+                    .into_iter()
+                    .find(|(n, _)| *n == "paper")
+                    .expect("the paper case");
+                let mut sim = restore(&paper, &ck, ()).expect("restore");
                 return report(case, sim.as_mut(), events);
             }
             let (_, spec) = observable_cases()

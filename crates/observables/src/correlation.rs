@@ -350,19 +350,14 @@ mod tests {
             .collect()
     }
 
-    /// Feeds `snaps` to a correlation of every layer below `layers`, all in
-    /// one base block, and returns its per-layer sums.
-    fn measured_sums(
-        snaps: &[(Vec<Vec2>, Vec<Vec2>)],
-        width: f64,
-        dr: f64,
-        layers: usize,
-    ) -> Vec<Vec<[f64; 2]>> {
-        let info = column_info(snaps[0].0.len(), width);
-        let grid = unit_layers();
-        let mut c = VelocityCorrelation::new(grid, width, dr, layers as f64, &[], 1 << 20);
-        let images = vec![0i64; info.n];
-        for (t, (pos, vel)) in snaps.iter().enumerate() {
+    /// One snapshot's positions and velocities.
+    type Snap = (Vec<Vec2>, Vec<Vec2>);
+
+    /// Feeds `snaps` to `c` in order, as samples 0, 1, 2, ...
+    fn feed<'a>(c: &mut VelocityCorrelation, snaps: impl IntoIterator<Item = &'a Snap>) {
+        for (t, (pos, vel)) in snaps.into_iter().enumerate() {
+            let info = column_info(pos.len(), c.width);
+            let images = vec![0i64; info.n];
             c.sample(&Snapshot {
                 time: t as f64,
                 index: t as u64,
@@ -372,6 +367,18 @@ mod tests {
                 info: &info,
             });
         }
+    }
+
+    /// Feeds `snaps` to a correlation of every layer below `layers`, all in
+    /// one base block, and returns its per-layer sums.
+    fn measured_sums(
+        snaps: &[(Vec<Vec2>, Vec<Vec2>)],
+        width: f64,
+        dr: f64,
+        layers: usize,
+    ) -> Vec<Vec<[f64; 2]>> {
+        let mut c = VelocityCorrelation::new(unit_layers(), width, dr, layers as f64, &[], 1 << 20);
+        feed(&mut c, snaps);
         (0..layers).map(|j| c.layers[&j].scratch.clone()).collect()
     }
 
@@ -409,19 +416,8 @@ mod tests {
         // Layer 0 tracked, layer 2 requested (y = 2.5), layer 1 neither.
         let width = 19.0;
         let snaps = random_snapshots(90, 3, 5, 13, |u| width * u);
-        let info = column_info(90, width);
         let mut c = VelocityCorrelation::new(unit_layers(), width, 1.0, 1.0, &[2.5], 1 << 20);
-        let images = vec![0i64; info.n];
-        for (t, (pos, vel)) in snaps.iter().enumerate() {
-            c.sample(&Snapshot {
-                time: t as f64,
-                index: t as u64,
-                positions: pos,
-                velocities: vel,
-                images: &images,
-                info: &info,
-            });
-        }
+        feed(&mut c, &snaps);
         let want = brute_force(&snaps, width, 1.0, 3);
         assert_eq!(c.layers.keys().copied().collect::<Vec<_>>(), vec![0, 2]);
         for j in [0, 2] {
@@ -438,26 +434,12 @@ mod tests {
     fn a_stride_uses_every_kth_sample_and_old_states_read_as_stride_one() {
         let width = 21.0;
         let snaps = random_snapshots(70, 2, 12, 14, |u| width * u);
-        let info = column_info(70, width);
-        let images = vec![0i64; info.n];
-        let feed = |c: &mut VelocityCorrelation, snaps: &[&(Vec<Vec2>, Vec<Vec2>)]| {
-            for (t, (pos, vel)) in snaps.iter().enumerate() {
-                c.sample(&Snapshot {
-                    time: t as f64,
-                    index: t as u64,
-                    positions: pos,
-                    velocities: vel,
-                    images: &images,
-                    info: &info,
-                });
-            }
-        };
         let new = || VelocityCorrelation::new(unit_layers(), width, 1.0, 2.0, &[], 2);
         let mut strided = new().with_stride(3);
-        feed(&mut strided, &snaps.iter().collect::<Vec<_>>());
+        feed(&mut strided, &snaps);
         // Samples 0, 3, 6, 9: two blocks of two.
         let mut every = new();
-        feed(&mut every, &snaps.iter().step_by(3).collect::<Vec<_>>());
+        feed(&mut every, snaps.iter().step_by(3));
         assert_eq!(strided.blocks_done, 2);
         assert_eq!(strided.layers, every.layers);
         // A state written before the knob existed has neither field.
