@@ -2,7 +2,7 @@
 //! override or damaged state file makes it panic, and a damaged state file
 //! is either refused or reads back unchanged.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
@@ -55,11 +55,22 @@ const VALUES: [&str; 16] = [
 ];
 
 fn scratch(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("edisks-fuzz-{}", std::process::id()));
+    // One folder per file name: each name belongs to one test, so no other
+    // thread removes the folder between its creation and the write.
+    let dir = std::env::temp_dir().join(format!("edisks-fuzz-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let path = dir.join(name);
     std::fs::write(&path, text).expect("write scene");
     path
+}
+
+/// Removes a scratch file and its folder, so that runs leave nothing in
+/// the temp dir (they left a folder per run).
+fn forget(path: &Path) {
+    std::fs::remove_file(path).ok();
+    if let Some(dir) = path.parent() {
+        std::fs::remove_dir(dir).ok();
+    }
 }
 
 proptest! {
@@ -75,6 +86,7 @@ proptest! {
         let mutated = format!("{}{}{}", &text[..start], insert, &text[end..]);
         let path = scratch(&format!("m{which}.toml"), &mutated);
         let _ = load(&path, &[]);
+        forget(&path);
     }
 
     #[test]
@@ -82,6 +94,7 @@ proptest! {
         let path = scratch(&format!("o{which}.toml"), SCENES[which]);
         let sets: Vec<String> = sets.iter().map(|&(k, v)| format!("{}={}", KEYS[k], VALUES[v])).collect();
         let _ = load(&path, &sets);
+        forget(&path);
     }
 
     #[test]

@@ -264,13 +264,17 @@ mod tests {
     use super::*;
 
     fn load_text(text: &str, sets: &[&str]) -> Result<LoadedScene> {
-        let dir = std::env::temp_dir().join(format!("edisks-scene-test-{}", std::process::id()));
+        // A folder per text, so that removing it never races another test.
+        let key = fnv(text, sets);
+        let dir =
+            std::env::temp_dir().join(format!("edisks-scene-test-{}-{key:x}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join(format!("{:x}.toml", fnv(text, sets)));
+        let path = dir.join("scene.toml");
         std::fs::write(&path, text).unwrap();
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
         let r = load(&path, &sets);
         std::fs::remove_file(&path).ok();
+        std::fs::remove_dir(&dir).ok();
         r
     }
 

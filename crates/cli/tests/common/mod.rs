@@ -27,11 +27,14 @@ production_collisions_per_particle = 200
 sample_interval = 2.0
 ";
 
-/// A fresh, empty scratch folder for one test.
+/// A fresh, empty scratch folder for one test, under cargo's target
+/// directory and named without the process id: each run replaces the last
+/// run's folder (kept for a look after a failure), so repeated runs do not
+/// pile up in /tmp (they did: 2.9 GB after a day's CI runs).
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir()
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("edisks-cli-tests")
-        .join(format!("{name}-{}", std::process::id()));
+        .join(format!("{}-{name}", env!("CARGO_CRATE_NAME")));
     if dir.exists() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
