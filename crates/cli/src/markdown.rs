@@ -269,7 +269,7 @@ fn study(out: &mut String, data: &SweepData) {
     );
     let _ = writeln!(
         out,
-        "- Cost on this machine (2 cores shared with other work, one point per core): {:.0} s elapsed for the sweep, {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point{extremes}. The paper's length would take about {:.0} core-hours at these speeds.",
+        "- Cost on the machine that ran the sweep (wall times: they depend on its cores and on what else it ran): {:.0} s elapsed for the sweep, {:.0} s of wall time summed over points ({:.2} core-hours), {:.0} to {:.0} s per point, {:.2e} to {:.2e} disk-disk collisions per second per point{extremes}. The paper's length would take about {:.0} core-hours at these speeds.",
         elapsed,
         total,
         total / 3600.0,
