@@ -734,15 +734,23 @@ pub fn report(
     let _ = writeln!(
         o,
         "Ours at Λ = 188.7: peak at k = {} (paper 2π/(L_x/2) = 0.0628: {}), ω = {} (paper 0.0065: {}); the frequency resolution is 2π/T of the stored record. Roughness (rms of h − <h>_x): {} at 25, {} at 188.7.\n",
-        sig(k.mean, 3),
+        if k.error.is_finite() {
+            pm(k)
+        } else {
+            sig(k.mean, 3)
+        },
         verdict(k, std::f64::consts::TAU / 100.0, 0.1),
-        sig(w.mean, 3),
+        if w.error.is_finite() {
+            pm(w)
+        } else {
+            sig(w.mean, 3)
+        },
         verdict(w, 0.0065, 0.25),
         pm(at(data, 25.0, "surface_height_rms")),
         pm(at(data, 188.7, "surface_height_rms"))
     );
     o.push_str(
-        "*Caveat*: the paper does not define h(x, t); ours is the observables crate's reading (per column of width d, cells averaged over 3 columns, the highest layer whose area fraction reaches half of A_max; docs/observables.md). S(k, ω) is computed from that field as drawn. Its peak is the largest cell of a single periodogram (no averaging over time segments or neighbouring frequencies), whose values scatter by their own size, and the spectrum is red (largest at the lowest frequencies): ω_max is therefore a noisy estimator that jumps between neighbouring Λ; the roughness is the steadier signal.\n\n",
+        "*Caveat*: the paper does not define h(x, t); ours is the observables crate's reading (per column of width d, cells averaged over 3 columns, the highest layer whose area fraction reaches half of A_max; docs/observables.md). S(k, ω) is computed from that field as drawn. With one segment (`observables.surface.structure_factor.segments = 1`, the default and the paper's method) its peak is the largest cell of a single periodogram, whose values scatter by their own size, and the spectrum is red (largest at the lowest frequencies): ω_max is then a noisy estimator that jumps between neighbouring Λ, and the roughness is the steadier signal. `segments = K` averages K segments (Welch) and gives the peak errors, at K times coarser frequency resolution.\n\n",
     );
 
     // Fig. 15

@@ -17,6 +17,17 @@
 //! both are reported for `k >= 0`. The transform is a plain 2D FFT (x is
 //! periodic and needs no window).
 //!
+//! With `segments = K > 1` the record is cut into `K` consecutive segments
+//! of `n_s = n_t / K` samples (a remainder at the end is dropped), each
+//! segment's periodogram is computed as above with `n_s` for `n_t`, and
+//! `S` is their mean (Welch's estimate without overlap): the frequency
+//! resolution coarsens to `2 pi / (n_s dt)`, and every value gets an error,
+//! the standard error of the mean over the segments. The peak's `k` and
+//! `omega` get the jackknife error over the segments (the peak of each
+//! leave-one-out mean) combined with the grid's quantisation error
+//! `spacing / sqrt(12)`. `K = 1` (the default) is the paper's single
+//! periodogram, with NaN errors.
+//!
 //! This is not a separate accumulator: it is computed at the end from the
 //! pattern [`crate::surface::Surface`] stores, which it configures through
 //! `[observables.surface.structure_factor]`.
@@ -72,6 +83,8 @@ pub struct StructureFactorSpec {
     pub window: TimeWindow,
     /// Mean removal.
     pub subtract: MeanRemoval,
+    /// Number of segments averaged (1: the paper's single periodogram).
+    pub segments: usize,
 }
 
 impl Default for StructureFactorSpec {
@@ -82,6 +95,7 @@ impl Default for StructureFactorSpec {
             omega_max_index: None,
             window: TimeWindow::None,
             subtract: MeanRemoval::Global,
+            segments: 1,
         }
     }
 }
@@ -95,6 +109,9 @@ impl StructureFactorSpec {
         }
         if self.omega_max_index == Some(0) {
             return Err(out_of_range(key("omega_max_index"), 0, ">= 1"));
+        }
+        if self.segments == 0 {
+            return Err(out_of_range(key("segments"), 0, ">= 1"));
         }
         Ok(())
     }
@@ -113,6 +130,12 @@ pub struct Peak {
     pub omega: f64,
     /// `S(k, omega) + S(k, -omega)` there.
     pub s: f64,
+    /// Errors of `k`, `omega` and `s` (NaN with one segment).
+    pub k_err: f64,
+    /// See `k_err`.
+    pub omega_err: f64,
+    /// See `k_err`.
+    pub s_err: f64,
     /// +1 if the wave moves towards +x (`S(k, omega) >= S(k, -omega)`), else -1.
     pub direction: f64,
 }
@@ -124,17 +147,26 @@ pub struct StructureFactor {
     domega: f64,
     m_max: usize,
     l_max: usize,
-    n_t: usize,
+    /// Samples per segment.
+    n_s: usize,
     /// `S(k_m, +omega_l)`, row-major in `m` then `l = 0..=l_max`.
     plus: Vec<f64>,
     /// `S(k_m, -omega_l)`, same layout.
     minus: Vec<f64>,
+    /// Standard errors of `plus`, `minus` and the folded values over the
+    /// segments (NaN with one segment).
+    plus_err: Vec<f64>,
+    minus_err: Vec<f64>,
+    folded_err: Vec<f64>,
+    /// Each segment's folded values, for the peak's jackknife.
+    folded_segments: Vec<Vec<f64>>,
 }
 
 impl StructureFactor {
     /// `S(k, omega)` of a pattern `heights[n * n_x + i] = h(x_i, t_n)` on
     /// `n_x` columns of a box of width `width`, sampled `dt` apart. `None`
-    /// if there are fewer than two samples or columns, or `dt <= 0`.
+    /// if there are fewer than two columns, fewer than two samples per
+    /// segment, or `dt <= 0`.
     pub fn compute(
         spec: &StructureFactorSpec,
         heights: &[f64],
@@ -142,22 +174,21 @@ impl StructureFactor {
         width: f64,
         dt: f64,
     ) -> Option<Self> {
-        if n_x < 2
-            || heights.len() < 2 * n_x
-            || dt.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-        {
+        let segments = spec.segments.max(1);
+        let n_s = heights.len() / n_x.max(1) / segments;
+        if n_x < 2 || n_s < 2 || dt.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
-        let n_t = heights.len() / n_x;
+        let n_t = n_s * segments;
         let heights = &heights[..n_t * n_x];
         let m_max = spec.k_max_index.min(n_x / 2);
         let l_max = spec
             .omega_max_index
             .unwrap_or(usize::MAX)
-            .min(n_t / 2)
+            .min(n_s / 2)
             .max(1);
 
-        // Mean removal.
+        // Mean removal, over the whole record used.
         let mut offsets = vec![0.0; n_x];
         match spec.subtract {
             MeanRemoval::Global => {
@@ -175,49 +206,75 @@ impl StructureFactor {
                 }
             }
         }
-        let window: Vec<f64> = (0..n_t)
+        let window: Vec<f64> = (0..n_s)
             .map(|n| match spec.window {
                 TimeWindow::None => 1.0,
-                TimeWindow::Hann => 0.5 * (1.0 - (2.0 * PI * n as f64 / n_t as f64).cos()),
+                TimeWindow::Hann => 0.5 * (1.0 - (2.0 * PI * n as f64 / n_s as f64).cos()),
             })
             .collect();
-        let w2 = window.iter().map(|w| w * w).sum::<f64>() / n_t as f64;
+        let w2 = window.iter().map(|w| w * w).sum::<f64>() / n_s as f64;
 
         let mut planner = FftPlannerScalar::<f64>::new();
         // Along x: forward FFT, exp(-i k x). The half-cell offset of x_i only
         // multiplies by a phase, which |.|^2 drops.
         let fft_x = planner.plan_fft_forward(n_x);
         // Along t: exp(+i w t) is rustfft's (unnormalised) inverse.
-        let fft_t = planner.plan_fft_inverse(n_t);
+        let fft_t = planner.plan_fft_inverse(n_s);
+        let norm = dt / (2.0 * PI * n_x as f64 * n_s as f64 * w2);
+        let cells = (m_max + 1) * (l_max + 1);
+        let folded_at = |plus: f64, minus: f64, l: usize| {
+            if l == 0 || 2 * l == n_s {
+                plus
+            } else {
+                plus + minus
+            }
+        };
         let mut row = vec![Complex::new(0.0, 0.0); n_x];
-        let mut columns = vec![Complex::new(0.0, 0.0); (m_max + 1) * n_t];
-        for (n, hs) in heights.chunks_exact(n_x).enumerate() {
-            for ((c, h), o) in row.iter_mut().zip(hs).zip(&offsets) {
-                *c = Complex::new((h - o) * window[n], 0.0);
+        let mut columns = vec![Complex::new(0.0, 0.0); (m_max + 1) * n_s];
+        // Per segment: S(k, +w), S(k, -w) and the folded values.
+        let mut per_segment: [Vec<Vec<f64>>; 3] = Default::default();
+        for segment in heights.chunks_exact(n_s * n_x) {
+            for (n, hs) in segment.chunks_exact(n_x).enumerate() {
+                for ((c, h), o) in row.iter_mut().zip(hs).zip(&offsets) {
+                    *c = Complex::new((h - o) * window[n], 0.0);
+                }
+                fft_x.process(&mut row);
+                for m in 0..=m_max {
+                    columns[m * n_s + n] = row[m];
+                }
             }
-            fft_x.process(&mut row);
-            for m in 0..=m_max {
-                columns[m * n_t + n] = row[m];
+            let mut values: [Vec<f64>; 3] = Default::default();
+            for col in columns.chunks_exact_mut(n_s) {
+                fft_t.process(col);
+                for l in 0..=l_max {
+                    let p = norm * col[l].norm_sqr();
+                    let q = norm * col[(n_s - l) % n_s].norm_sqr();
+                    values[0].push(p);
+                    values[1].push(q);
+                    values[2].push(folded_at(p, q, l));
+                }
+            }
+            for (all, v) in per_segment.iter_mut().zip(values) {
+                all.push(v);
             }
         }
-        let norm = dt / (2.0 * PI * n_x as f64 * n_t as f64 * w2);
-        let mut plus = Vec::with_capacity((m_max + 1) * (l_max + 1));
-        let mut minus = Vec::with_capacity((m_max + 1) * (l_max + 1));
-        for col in columns.chunks_exact_mut(n_t) {
-            fft_t.process(col);
-            for l in 0..=l_max {
-                plus.push(norm * col[l].norm_sqr());
-                minus.push(norm * col[(n_t - l) % n_t].norm_sqr());
-            }
-        }
+        let [plus, minus, _] = per_segment.each_ref().map(|v| mean_over(v, cells));
+        let [plus_err, minus_err, folded_err] = per_segment
+            .each_ref()
+            .map(|v| standard_error_over(v, cells));
+        let [_, _, folded_segments] = per_segment;
         Some(StructureFactor {
             dk: 2.0 * PI / width,
-            domega: 2.0 * PI / (n_t as f64 * dt),
+            domega: 2.0 * PI / (n_s as f64 * dt),
             m_max,
             l_max,
-            n_t,
+            n_s,
             plus,
             minus,
+            plus_err,
+            minus_err,
+            folded_err,
+            folded_segments,
         })
     }
 
@@ -242,43 +299,93 @@ impl StructureFactor {
     /// frequency, which are one bin each).
     pub fn folded(&self, m: usize, l: usize) -> f64 {
         let i = m * (self.l_max + 1) + l;
-        if l == 0 || 2 * l == self.n_t {
+        if l == 0 || 2 * l == self.n_s {
             self.plus[i]
         } else {
             self.plus[i] + self.minus[i]
         }
     }
 
+    /// Number of segments averaged.
+    pub fn segments(&self) -> usize {
+        self.folded_segments.len()
+    }
+
     /// The strongest peak of [`Self::folded`] over `1 <= m <= m_max`,
-    /// `1 <= l <= l_max` (the first in `m`, then `l`, on ties).
+    /// `1 <= l <= l_max` (the first in `m`, then `l`, on ties), with the
+    /// errors of the module doc.
     pub fn peak(&self) -> Option<Peak> {
-        let mut best: Option<Peak> = None;
+        let (m, l) = self.argmax(|i| self.folded_at_index(i))?;
+        let i = m * (self.l_max + 1) + l;
+        let (k_err, omega_err) = self.peak_position_errors();
+        Some(Peak {
+            m,
+            l,
+            k: self.k(m),
+            omega: self.omega(l),
+            s: self.folded(m, l),
+            k_err,
+            omega_err,
+            s_err: self.folded_err[i],
+            direction: if self.plus[i] >= self.minus[i] {
+                1.0
+            } else {
+                -1.0
+            },
+        })
+    }
+
+    fn folded_at_index(&self, i: usize) -> f64 {
+        self.folded(i / (self.l_max + 1), i % (self.l_max + 1))
+    }
+
+    /// `(m, l)` of the largest `value(index)` over `m, l >= 1`, the first on
+    /// ties.
+    fn argmax(&self, value: impl Fn(usize) -> f64) -> Option<(usize, usize)> {
+        let mut best: Option<(usize, usize, f64)> = None;
         for m in 1..=self.m_max {
             for l in 1..=self.l_max {
-                let s = self.folded(m, l);
-                if best.is_none_or(|b| s > b.s) {
-                    let i = m * (self.l_max + 1) + l;
-                    best = Some(Peak {
-                        m,
-                        l,
-                        k: self.k(m),
-                        omega: self.omega(l),
-                        s,
-                        direction: if self.plus[i] >= self.minus[i] {
-                            1.0
-                        } else {
-                            -1.0
-                        },
-                    });
+                let s = value(m * (self.l_max + 1) + l);
+                if best.is_none_or(|b| s > b.2) {
+                    best = Some((m, l, s));
                 }
             }
         }
-        best
+        best.map(|(m, l, _)| (m, l))
+    }
+
+    /// Jackknife errors of the peak's `k` and `omega` over the segments,
+    /// each combined with its grid spacing / sqrt(12); NaN with one segment.
+    fn peak_position_errors(&self) -> (f64, f64) {
+        let k = self.folded_segments.len();
+        if k < 2 {
+            return (f64::NAN, f64::NAN);
+        }
+        let kf = k as f64;
+        let total: Vec<f64> = (0..self.plus.len())
+            .map(|i| self.folded_segments.iter().map(|f| f[i]).sum())
+            .collect();
+        let mut peaks = Vec::with_capacity(k);
+        for left_out in &self.folded_segments {
+            if let Some((m, l)) = self.argmax(|i| (total[i] - left_out[i]) / (kf - 1.0)) {
+                peaks.push((self.k(m), self.omega(l)));
+            }
+        }
+        let jackknife = |x: &dyn Fn(&(f64, f64)) -> f64| {
+            let mean = peaks.iter().map(x).sum::<f64>() / kf;
+            ((kf - 1.0) / kf * peaks.iter().map(|p| (x(p) - mean).powi(2)).sum::<f64>()).sqrt()
+        };
+        let quantisation = |spacing: f64| spacing * spacing / 12.0;
+        (
+            (jackknife(&|p| p.0).powi(2) + quantisation(self.dk)).sqrt(),
+            (jackknife(&|p| p.1).powi(2) + quantisation(self.domega)).sqrt(),
+        )
     }
 
     /// Table `structure_factor.csv`, long format, `k >= 0`, `omega >= 0`:
     /// `k, omega, s` (folded), `s_plus = S(k, +omega)` (waves towards +x),
-    /// `s_minus = S(k, -omega)` (towards -x).
+    /// `s_minus = S(k, -omega)` (towards -x), each followed by its error
+    /// (NaN with one segment).
     pub fn table(&self) -> Table {
         let mut rows = Vec::with_capacity((self.m_max + 1) * (self.l_max + 1));
         for m in 0..=self.m_max {
@@ -288,17 +395,54 @@ impl StructureFactor {
                     self.k(m),
                     self.omega(l),
                     self.folded(m, l),
+                    self.folded_err[i],
                     self.plus[i],
+                    self.plus_err[i],
                     self.minus[i],
+                    self.minus_err[i],
                 ]);
             }
         }
         Table {
             name: "structure_factor.csv".to_string(),
-            columns: ["k", "omega", "s", "s_plus", "s_minus"]
-                .map(String::from)
-                .to_vec(),
+            columns: [
+                "k",
+                "omega",
+                "s",
+                "s_err",
+                "s_plus",
+                "s_plus_err",
+                "s_minus",
+                "s_minus_err",
+            ]
+            .map(String::from)
+            .to_vec(),
             rows,
         }
     }
+}
+
+/// Per cell, the mean over segments.
+fn mean_over(segments: &[Vec<f64>], cells: usize) -> Vec<f64> {
+    let k = segments.len() as f64;
+    (0..cells)
+        .map(|i| segments.iter().map(|v| v[i]).sum::<f64>() / k)
+        .collect()
+}
+
+/// Per cell, the standard error of the mean over segments (two passes);
+/// NaN for one segment.
+fn standard_error_over(segments: &[Vec<f64>], cells: usize) -> Vec<f64> {
+    let k = segments.len() as f64;
+    if segments.len() < 2 {
+        return vec![f64::NAN; cells];
+    }
+    mean_over(segments, cells)
+        .iter()
+        .enumerate()
+        .map(|(i, mean)| {
+            let ss: f64 = segments.iter().map(|v| (v[i] - mean).powi(2)).sum();
+            (ss / (k - 1.0) / k).sqrt()
+        })
+        .collect()
 }

@@ -427,8 +427,9 @@ impl Accumulator for Surface {
     /// averaged over samples: the roughness), `surface_threshold` (`theta`
     /// of the last sample; with `column_max`, of its last column), and from
     /// the stored pattern `sk_omega_peak_k`, `sk_omega_peak_omega`,
-    /// `sk_omega_peak_s` and `sk_omega_peak_direction` (+1 towards +x). Peak errors are NaN: their resolution is the grid
-    /// `2 pi / L_x`, `2 pi / T`.
+    /// `sk_omega_peak_s` and `sk_omega_peak_direction` (+1 towards +x). With
+    /// one segment the errors are NaN (the resolution is the grid `2 pi /
+    /// L_x`, `2 pi / T`); with several, those of [`crate::structure_factor`].
     fn estimates(&self, out: &mut BTreeMap<String, Estimate>) {
         out.insert("surface_height_mean".into(), self.mean.estimate());
         let w2 = self.roughness2.estimate();
@@ -452,19 +453,13 @@ impl Accumulator for Surface {
             },
         );
         if let Some(peak) = self.structure_factor().and_then(|s| s.peak()) {
-            for (name, value) in [
-                ("sk_omega_peak_k", peak.k),
-                ("sk_omega_peak_omega", peak.omega),
-                ("sk_omega_peak_s", peak.s),
-                ("sk_omega_peak_direction", peak.direction),
+            for (name, value, error) in [
+                ("sk_omega_peak_k", peak.k, peak.k_err),
+                ("sk_omega_peak_omega", peak.omega, peak.omega_err),
+                ("sk_omega_peak_s", peak.s, peak.s_err),
+                ("sk_omega_peak_direction", peak.direction, f64::NAN),
             ] {
-                out.insert(
-                    name.into(),
-                    Estimate {
-                        value,
-                        error: f64::NAN,
-                    },
-                );
+                out.insert(name.into(), Estimate { value, error });
             }
         }
     }

@@ -150,8 +150,115 @@ fn travelling_wave_recovers_its_peak() {
     assert!(s.s(m0, -(l0 as i64)) < 1e-18 * expect);
     assert!(s.s(m0 + 1, l0 as i64) < 1e-18 * expect);
     let t = s.table();
-    assert_eq!(t.columns, ["k", "omega", "s", "s_plus", "s_minus"]);
+    assert_eq!(
+        t.columns,
+        [
+            "k",
+            "omega",
+            "s",
+            "s_err",
+            "s_plus",
+            "s_plus_err",
+            "s_minus",
+            "s_minus_err"
+        ]
+    );
     assert_eq!(t.rows.len(), 21 * 129);
+    // One segment: the paper's periodogram, no errors.
+    let p = s.peak().unwrap();
+    assert!(p.s_err.is_nan() && p.k_err.is_nan() && p.omega_err.is_nan());
+    assert!(t.rows.iter().all(|r| r[3].is_nan()));
+}
+
+#[test]
+fn identical_segments_keep_the_wave_and_leave_only_the_grid_error() {
+    // A noiseless wave whose period divides each segment: every segment's
+    // periodogram is the same, at l0 / K on the coarser grid.
+    let (n_x, n_t, dt, m0, l0, k) = (64, 256, 2.0, 3, 8, 4);
+    let h = wave(n_x, n_t, dt, m0, l0, -1.0, 0.0);
+    let spec = StructureFactorSpec {
+        segments: k,
+        ..StructureFactorSpec::default()
+    };
+    let s = StructureFactor::compute(&spec, &h, n_x, n_x as f64, dt).unwrap();
+    assert_eq!(s.segments(), k);
+    let p = s.peak().unwrap();
+    assert_eq!((p.m, p.l, p.direction), (m0, l0 / k, -1.0));
+    let n_s = n_t / k;
+    let expect = dt * 4.0 * (n_x * n_s) as f64 / (8.0 * PI);
+    assert!((p.s / expect - 1.0).abs() < 1e-10, "{} vs {expect}", p.s);
+    assert!(p.s_err < 1e-10 * expect, "{}", p.s_err);
+    // No scatter between segments: the position errors are the grid's.
+    let (dk, dw) = (2.0 * PI / n_x as f64, 2.0 * PI / (n_s as f64 * dt));
+    assert!((p.k_err - dk / 12f64.sqrt()).abs() < 1e-15);
+    assert!((p.omega_err - dw / 12f64.sqrt()).abs() < 1e-15);
+    // A remainder of samples is dropped, and too many segments give none.
+    let mut longer = h.clone();
+    longer.extend_from_slice(&h[..3 * n_x]);
+    let t = StructureFactor::compute(&spec, &longer, n_x, n_x as f64, dt).unwrap();
+    assert_eq!(t, s);
+    let too_many = StructureFactorSpec {
+        segments: n_t,
+        ..StructureFactorSpec::default()
+    };
+    assert!(StructureFactor::compute(&too_many, &h, n_x, n_x as f64, dt).is_none());
+}
+
+#[test]
+fn segment_errors_of_white_noise_match_its_known_spectrum() {
+    // h = uniform noise of variance a^2 / 3 in every cell: E S(k, w) =
+    // dt a^2 / (6 pi) at every (k, w), and the folded S + S(-w) of
+    // 0 < l < n_s / 2 is a sum of two exponentials: mean 2 E S, variance
+    // 2 (E S)^2. So K s_err^2 estimates that variance without bias.
+    let (n_x, n_t, dt, a, k) = (64, 2048, 0.5, 1.0, 16);
+    let mut rng = Mix(11);
+    let h: Vec<f64> = (0..n_x * n_t).map(|_| 10.0 + rng.sym(a)).collect();
+    let spec = StructureFactorSpec {
+        segments: k,
+        ..StructureFactorSpec::default()
+    };
+    let s = StructureFactor::compute(&spec, &h, n_x, n_x as f64, dt).unwrap();
+    let e_s = dt * a * a / (6.0 * PI);
+    let n_s = n_t / k;
+    let t = s.table();
+    let cells: Vec<&Vec<f64>> = t
+        .rows
+        .iter()
+        .filter(|r| r[0] > 0.0 && r[1] > 0.0 && r[1] < PI / dt * (1.0 - 1.0 / n_s as f64))
+        .collect();
+    let n = cells.len() as f64;
+    assert_eq!(cells.len(), 20 * (n_s / 2 - 1));
+    // The mean folded S: each cell's mean of K has sd 2 E S / sqrt(2 K).
+    let mean_s = cells.iter().map(|r| r[2]).sum::<f64>() / n;
+    let se = 2.0 * e_s / (2.0 * k as f64).sqrt() / n.sqrt();
+    assert!(
+        (mean_s - 2.0 * e_s).abs() < 4.0 * se,
+        "{mean_s} vs {}",
+        2.0 * e_s
+    );
+    // K s_err^2 per cell is the sample variance of K values of a Gamma(2)
+    // variable: relative sd sqrt(excess kurtosis / K + 2 / (K - 1)), with
+    // excess kurtosis 3.
+    let var = 2.0 * e_s * e_s;
+    let ratio = cells
+        .iter()
+        .map(|r| k as f64 * r[3] * r[3] / var)
+        .sum::<f64>()
+        / n;
+    let kf = k as f64;
+    let sd = (3.0 / kf + 2.0 / (kf - 1.0)).sqrt() / n.sqrt();
+    assert!((ratio - 1.0).abs() < 4.0 * sd, "{ratio} (sd {sd})");
+    // The plus and minus halves: each exponential, sd = mean.
+    let ratio_plus = cells
+        .iter()
+        .map(|r| kf * r[5] * r[5] / (e_s * e_s))
+        .sum::<f64>()
+        / n;
+    let sd_plus = (6.0 / kf + 2.0 / (kf - 1.0)).sqrt() / n.sqrt();
+    assert!(
+        (ratio_plus - 1.0).abs() < 4.0 * sd_plus,
+        "{ratio_plus} (sd {sd_plus})"
+    );
 }
 
 #[test]
@@ -645,6 +752,16 @@ fn specs_default_and_reject_unknown_keys() {
     assert!(
         msg(bad.validate().unwrap_err())
             .contains("observables.surface.structure_factor.k_max_index")
+    );
+    let bad = SurfaceSpec {
+        structure_factor: StructureFactorSpec {
+            segments: 0,
+            ..StructureFactorSpec::default()
+        },
+        ..SurfaceSpec::default()
+    };
+    assert!(
+        msg(bad.validate().unwrap_err()).contains("observables.surface.structure_factor.segments")
     );
     let bad = CurrentSpec {
         y_high: Some(0.5),
