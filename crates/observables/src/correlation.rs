@@ -165,6 +165,38 @@ impl VelocityCorrelation {
             rows,
         })
     }
+
+    /// Every measured, non-empty layer's table as one long table `name`:
+    /// the columns of [`Self::table_of`] after `layer` (index from the
+    /// floor) and `y_mid` (the layer's centre), layers bottom up.
+    pub fn layers_table(&self, name: &str) -> Table {
+        let mut rows = Vec::new();
+        for &j in self.layers.keys() {
+            if let Some(t) = self.table_of(j, name) {
+                let y_mid = self.grid.mid(j);
+                rows.extend(t.rows.into_iter().map(|r| {
+                    let mut row = vec![j as f64, y_mid];
+                    row.extend(r);
+                    row
+                }));
+            }
+        }
+        Table {
+            name: name.to_string(),
+            columns: [
+                "layer",
+                "y_mid",
+                "R",
+                "C",
+                "C_err",
+                "C_normalised",
+                "pair_count",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+        }
+    }
 }
 
 fn default_stride() -> u64 {
@@ -408,6 +440,31 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_layers_table_holds_each_measured_layer_as_its_own_table() {
+        // Layers 0 and 1 tracked, layer 3 requested, layer 2 neither.
+        let width = 17.0;
+        let snaps = random_snapshots(80, 4, 5, 17, |u| width * u);
+        let mut c = VelocityCorrelation::new(unit_layers(), width, 1.0, 2.0, &[3.5], 2);
+        feed(&mut c, &snaps);
+        let all = c.layers_table("all.csv");
+        assert_eq!(all.columns[..2], ["layer", "y_mid"]);
+        let mut expect = Vec::new();
+        for j in [0usize, 1, 3] {
+            let t = c.table_of(j, "one.csv").unwrap();
+            assert_eq!(all.columns[2..], t.columns[..]);
+            for r in t.rows {
+                let mut row = vec![j as f64, j as f64 + 0.5];
+                row.extend(r);
+                expect.push(row);
+            }
+        }
+        assert_eq!(all.rows.len(), 3 * (9 + 1));
+        for (a, b) in all.rows.iter().zip(&expect) {
+            assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
         }
     }
 

@@ -291,6 +291,9 @@ impl Observables {
             if let Some(t) = amax.and_then(|j| c.table_of(j, "vx_correlation.csv")) {
                 out.push(t);
             }
+            if self.spec.velocity_correlation.all_layers {
+                out.push(c.layers_table("vx_correlation_layers.csv"));
+            }
         }
         if let Some(ts) = &self.time_series {
             ts.tables(&mut out);

@@ -86,6 +86,7 @@ fn all_on() -> ObservablesSpec {
         enabled = true
         heights = [0.5]
         stride = 3
+        all_layers = true
         [events]
         enabled = true
         [time_series]
@@ -238,6 +239,7 @@ fn every_table_and_key_is_reported() {
         "vx_pdf_fit.csv",
         "vx_correlation_y0.5.csv",
         "vx_correlation.csv",
+        "vx_correlation_layers.csv",
         "timeseries.csv",
     ] {
         assert!(

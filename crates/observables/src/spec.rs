@@ -169,6 +169,10 @@ pub struct CorrelationSpec {
     /// per sample; docs/perf.md gives what a stride saves and costs in
     /// error). Default 1.
     pub stride: u64,
+    /// Also write every measured layer's C(R) as one long table,
+    /// `vx_correlation_layers.csv` (the layers are measured anyway, so that
+    /// H_Amax can be chosen at the end). Default false.
+    pub all_layers: bool,
 }
 
 impl Default for CorrelationSpec {
@@ -179,6 +183,7 @@ impl Default for CorrelationSpec {
             max_height: None,
             heights: Vec::new(),
             stride: 1,
+            all_layers: false,
         }
     }
 }
