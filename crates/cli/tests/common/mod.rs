@@ -30,7 +30,7 @@ sample_interval = 2.0
 /// A fresh, empty scratch folder for one test, under cargo's target
 /// directory and named without the process id: each run replaces the last
 /// run's folder (kept for a look after a failure), so repeated runs do not
-/// pile up in /tmp (they did: 2.9 GB after a day's CI runs).
+/// pile up in /tmp (they did: 2.9 GB on the development machine).
 pub fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("edisks-cli-tests")
