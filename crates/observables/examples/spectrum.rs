@@ -1,0 +1,85 @@
+//! S(k, omega) of a stored surface pattern, re-computed with other settings
+//! and no new run: `cargo run --release -p edisks-observables --example
+//! spectrum -- DIR/surface_pattern.csv [K ...]` prints the peak for each
+//! segment count K (default 1 2 4 8) with the errors of
+//! `observables.surface.structure_factor.segments` (docs/observables.md).
+
+use edisks_observables::structure_factor::{StructureFactor, StructureFactorSpec};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let path = args
+        .first()
+        .expect("usage: spectrum surface_pattern.csv [K ...]");
+    let ks: Vec<usize> = if args.len() > 1 {
+        args[1..].iter().map(|k| k.parse().expect("K")).collect()
+    } else {
+        vec![1, 2, 4, 8]
+    };
+    let text = std::fs::read_to_string(path).expect("read the pattern");
+    // Rows `time, x, h`, time-major (as the surface writes them).
+    let mut times: Vec<f64> = Vec::new();
+    let mut heights = Vec::new();
+    let mut first_x = None;
+    for line in text.lines().skip(1) {
+        let f: Vec<f64> = line
+            .split(',')
+            .map(|v| v.parse().expect("number"))
+            .collect();
+        if times.last() != Some(&f[0]) {
+            times.push(f[0]);
+        }
+        first_x.get_or_insert(f[1]);
+        heights.push(f[2]);
+    }
+    let n_t = times.len();
+    let n_x = heights.len() / n_t;
+    // Column centres (i + 1/2) L_x / n_x.
+    let width = 2.0 * first_x.expect("rows") * n_x as f64;
+    let dt = (times[n_t - 1] - times[0]) / (n_t - 1) as f64;
+    println!("{path}: {n_t} samples {dt} tau apart, {n_x} columns, L_x = {width}");
+    println!("K,n_s,m,l,k,k_err,omega,omega_err,s,s_err,direction");
+    for &k in &ks {
+        let spec = StructureFactorSpec {
+            segments: k,
+            ..StructureFactorSpec::default()
+        };
+        let Some(sf) = StructureFactor::compute(&spec, &heights, n_x, width, dt) else {
+            println!("{k}: too few samples per segment");
+            continue;
+        };
+        match sf.peak() {
+            Some(p) => println!(
+                "{k},{},{},{},{:.5},{:.5},{:.5},{:.5},{:.4e},{:.4e},{}",
+                n_t / k,
+                p.m,
+                p.l,
+                p.k,
+                p.k_err,
+                p.omega,
+                p.omega_err,
+                p.s,
+                p.s_err,
+                p.direction
+            ),
+            None => println!("{k}: no peak"),
+        }
+    }
+    // Is there a peak at omega > 0, or does S fall from the lowest
+    // frequency on? The folded S(k, omega) +- error along omega at the
+    // last K's peak k.
+    let k = *ks.last().expect("K");
+    let spec = StructureFactorSpec {
+        segments: k,
+        ..StructureFactorSpec::default()
+    };
+    if let Some(sf) = StructureFactor::compute(&spec, &heights, n_x, width, dt)
+        && let Some(p) = sf.peak()
+    {
+        let t = sf.table();
+        println!("K = {k}, k = {:.5}: omega, s, s_err", p.k);
+        for r in t.rows.iter().filter(|r| r[0] == p.k).skip(1).take(12) {
+            println!("{:.5},{:.4e},{:.4e}", r[1], r[2], r[3]);
+        }
+    }
+}
