@@ -31,6 +31,7 @@ mod progress;
 mod report;
 mod run_file;
 mod scene_file;
+mod segmented_spectrum;
 mod signals;
 mod summary;
 mod sweep;

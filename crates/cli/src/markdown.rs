@@ -12,6 +12,8 @@ use crate::phases::{self, Phase, Phases};
 use crate::plot::Figure;
 use crate::plot::figures::rate_fit;
 use crate::points_data::{Group, SweepData};
+use crate::segmented_spectrum::segmented_peak;
+use crate::table::Table;
 
 /// `to` relative to the folder `from` (both relative to the working folder
 /// or absolute), for links.
@@ -749,6 +751,18 @@ pub fn report(
         pm(at(data, 25.0, "surface_height_rms")),
         pm(at(data, 188.7, "surface_height_rms"))
     );
+    // The same pattern averaged over segments: does S have a peak at all?
+    if let Some(p) = data
+        .at_lambda(188.7)
+        .and_then(|g| Table::read_opt(&g.first().dir.join("surface_pattern.csv")))
+        .and_then(|t| segmented_peak(&t, data.width(), 8))
+    {
+        let _ = writeln!(
+            o,
+            "At Λ = 188.7: {}\n",
+            p.describe(reference("sk_peak_omega").value)
+        );
+    }
     o.push_str(
         "*Caveat*: the paper does not define h(x, t); ours is the observables crate's reading (per column of width d, cells averaged over 3 columns, the highest layer whose area fraction reaches half of A_max; docs/observables.md). S(k, ω) is computed from that field as drawn. With one segment (`observables.surface.structure_factor.segments = 1`, the default and the paper's method) its peak is the largest cell of a single periodogram, whose values scatter by their own size, and the spectrum is red (largest at the lowest frequencies): ω_max is then a noisy estimator that jumps between neighbouring Λ, and the roughness is the steadier signal. `segments = K` averages K segments (Welch) and gives the peak errors, at K times coarser frequency resolution.\n\n",
     );
