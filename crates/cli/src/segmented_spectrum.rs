@@ -28,39 +28,27 @@ pub struct SegmentedPeak {
 /// averaged over `segments` (default window and mean removal).
 pub fn segmented_peak(t: &Table, width: f64, segments: usize) -> Option<SegmentedPeak> {
     let (it, ih) = (t.index("time")?, t.index("h")?);
-    let mut n_t = 0;
-    let mut last = f64::NAN;
-    let (mut t0, mut t1) = (f64::NAN, f64::NAN);
+    let mut times: Vec<f64> = Vec::new();
     let mut heights = Vec::with_capacity(t.rows.len());
     for r in &t.rows {
         let time = *r.get(it)?;
-        if time != last {
-            n_t += 1;
-            last = time;
-            if n_t == 1 {
-                t0 = time;
-            }
-            t1 = time;
+        if times.last() != Some(&time) {
+            times.push(time);
         }
         heights.push(*r.get(ih)?);
     }
-    if n_t < 2 || heights.len() % n_t != 0 {
+    if times.is_empty() || heights.len() % times.len() != 0 {
         return None;
     }
-    let n_x = heights.len() / n_t;
-    let dt = (t1 - t0) / (n_t - 1) as f64;
+    let n_x = heights.len() / times.len();
     let spec = StructureFactorSpec {
         segments,
         ..StructureFactorSpec::default()
     };
-    let s = StructureFactor::compute(&spec, &heights, n_x, width, dt)?;
+    let s = StructureFactor::of_record(&spec, &times, &heights, n_x, width)?;
     let peak = s.peak()?;
-    let table = s.table();
-    let along_omega: Vec<(f64, f64, f64)> = table
-        .rows
-        .iter()
-        .filter(|r| r[0] == peak.k && r[1] > 0.0)
-        .map(|r| (r[1], r[2], r[3]))
+    let along_omega: Vec<(f64, f64, f64)> = (1..=s.omega_max_index())
+        .map(|l| (s.omega(l), s.folded(peak.m, l), s.folded_error(peak.m, l)))
         .collect();
     let (_, s_max, e_max) = along_omega
         .iter()

@@ -36,7 +36,7 @@ fn main() {
     let n_x = heights.len() / n_t;
     // Column centres (i + 1/2) L_x / n_x.
     let width = 2.0 * first_x.expect("rows") * n_x as f64;
-    let dt = (times[n_t - 1] - times[0]) / (n_t - 1) as f64;
+    let dt = (times[n_t - 1] - times[0]) / (n_t - 1) as f64; // for the header only
     println!("{path}: {n_t} samples {dt} tau apart, {n_x} columns, L_x = {width}");
     println!("K,n_s,m,l,k,k_err,omega,omega_err,s,s_err,direction");
     for &k in &ks {
@@ -44,7 +44,7 @@ fn main() {
             segments: k,
             ..StructureFactorSpec::default()
         };
-        let Some(sf) = StructureFactor::compute(&spec, &heights, n_x, width, dt) else {
+        let Some(sf) = StructureFactor::of_record(&spec, &times, &heights, n_x, width) else {
             println!("{k}: too few samples per segment");
             continue;
         };
@@ -73,13 +73,17 @@ fn main() {
         segments: k,
         ..StructureFactorSpec::default()
     };
-    if let Some(sf) = StructureFactor::compute(&spec, &heights, n_x, width, dt)
+    if let Some(sf) = StructureFactor::of_record(&spec, &times, &heights, n_x, width)
         && let Some(p) = sf.peak()
     {
-        let t = sf.table();
         println!("K = {k}, k = {:.5}: omega, s, s_err", p.k);
-        for r in t.rows.iter().filter(|r| r[0] == p.k).skip(1).take(12) {
-            println!("{:.5},{:.4e},{:.4e}", r[1], r[2], r[3]);
+        for l in 1..=sf.omega_max_index().min(12) {
+            println!(
+                "{:.5},{:.4e},{:.4e}",
+                sf.omega(l),
+                sf.folded(p.m, l),
+                sf.folded_error(p.m, l)
+            );
         }
     }
 }

@@ -222,13 +222,6 @@ impl StructureFactor {
         let fft_t = planner.plan_fft_inverse(n_s);
         let norm = dt / (2.0 * PI * n_x as f64 * n_s as f64 * w2);
         let cells = (m_max + 1) * (l_max + 1);
-        let folded_at = |plus: f64, minus: f64, l: usize| {
-            if l == 0 || 2 * l == n_s {
-                plus
-            } else {
-                plus + minus
-            }
-        };
         let mut row = vec![Complex::new(0.0, 0.0); n_x];
         let mut columns = vec![Complex::new(0.0, 0.0); (m_max + 1) * n_s];
         // Per segment: S(k, +w), S(k, -w) and the folded values.
@@ -251,7 +244,7 @@ impl StructureFactor {
                     let q = norm * col[(n_s - l) % n_s].norm_sqr();
                     values[0].push(p);
                     values[1].push(q);
-                    values[2].push(folded_at(p, q, l));
+                    values[2].push(fold(p, q, l, n_s));
                 }
             }
             for (all, v) in per_segment.iter_mut().zip(values) {
@@ -278,6 +271,24 @@ impl StructureFactor {
         })
     }
 
+    /// `S(k, omega)` of a record whose rows `n` (of `n_x` heights each) were
+    /// sampled at `times[n]`, taken as uniform: `dt = (t_last - t_first) /
+    /// (n_t - 1)`. `None` for fewer than two samples, or as [`Self::compute`].
+    pub fn of_record(
+        spec: &StructureFactorSpec,
+        times: &[f64],
+        heights: &[f64],
+        n_x: usize,
+        width: f64,
+    ) -> Option<Self> {
+        let n_t = times.len();
+        if n_t < 2 {
+            return None;
+        }
+        let dt = (times[n_t - 1] - times[0]) / (n_t - 1) as f64;
+        Self::compute(spec, heights, n_x, width, dt)
+    }
+
     /// Wavenumber of index `m`.
     pub fn k(&self, m: usize) -> f64 {
         self.dk * m as f64
@@ -299,11 +310,17 @@ impl StructureFactor {
     /// frequency, which are one bin each).
     pub fn folded(&self, m: usize, l: usize) -> f64 {
         let i = m * (self.l_max + 1) + l;
-        if l == 0 || 2 * l == self.n_s {
-            self.plus[i]
-        } else {
-            self.plus[i] + self.minus[i]
-        }
+        fold(self.plus[i], self.minus[i], l, self.n_s)
+    }
+
+    /// The standard error of [`Self::folded`] (NaN with one segment).
+    pub fn folded_error(&self, m: usize, l: usize) -> f64 {
+        self.folded_err[m * (self.l_max + 1) + l]
+    }
+
+    /// The largest `l` of the grid.
+    pub fn omega_max_index(&self) -> usize {
+        self.l_max
     }
 
     /// Number of segments averaged.
@@ -419,6 +436,16 @@ impl StructureFactor {
             .to_vec(),
             rows,
         }
+    }
+}
+
+/// `S(k, +omega_l) + S(k, -omega_l)`, except at `omega = 0` and at the
+/// Nyquist frequency of `n_s` samples, which are one bin each.
+fn fold(plus: f64, minus: f64, l: usize, n_s: usize) -> f64 {
+    if l == 0 || 2 * l == n_s {
+        plus
+    } else {
+        plus + minus
     }
 }
 

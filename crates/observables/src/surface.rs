@@ -245,12 +245,16 @@ impl Surface {
     /// two samples are stored). The sample spacing is taken as uniform:
     /// `(t_last - t_first) / (n_t - 1)`.
     pub fn structure_factor(&self) -> Option<StructureFactor> {
-        let n_t = self.times.len();
-        if !self.spectrum.enabled || n_t < 2 {
+        if !self.spectrum.enabled {
             return None;
         }
-        let dt = (self.times[n_t - 1] - self.times[0]) / (n_t - 1) as f64;
-        StructureFactor::compute(&self.spectrum, &self.heights, self.n_x, self.width, dt)
+        StructureFactor::of_record(
+            &self.spectrum,
+            &self.times,
+            &self.heights,
+            self.n_x,
+            self.width,
+        )
     }
 
     /// Deposits the exact area of every disk into the cells.
