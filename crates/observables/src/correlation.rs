@@ -10,6 +10,14 @@
 //! below L_x/2 (`with_max_distance`) a layer is swept in x order instead and
 //! only the pairs closer than it are visited: n_layer x (pairs per unit
 //! length) x R_max, which is what makes wide columns affordable.
+//!
+//! Two readings of `v_x` (DESIGN.md sec. 2, docs/observables.md): the raw
+//! velocity (the paper's formula as written, and the default), and, with
+//! `with_relative`, also `v_x` less the mean `v_x` of the disks in the same
+//! layer in that sample (our reading, an option: it takes out a collective
+//! drift of the layer, and forces the pair sum negative somewhere since the
+//! deviations sum to zero). The second is the same kernel on the shifted
+//! velocities, so it doubles the cost of a sample.
 
 // Index loops over small fixed-size arrays read like the formulas.
 #![allow(clippy::needless_range_loop)]
@@ -76,6 +84,13 @@ pub struct VelocityCorrelation {
     /// Reused buffers of the sweep in x order (with a cutoff).
     #[serde(skip)]
     by_x: ByX,
+    /// The same sums of `v_x` less the layer's mean in each sample (absent:
+    /// not measured).
+    #[serde(default)]
+    relative: Option<BTreeMap<usize, LayerCorrelation>>,
+    /// Reused buffer of one layer's (x, v_x - mean).
+    #[serde(skip)]
+    shifted: Vec<(f64, f64)>,
 }
 
 /// One layer's (x, v_x) in x order, and the bucket starts that sort it.
@@ -122,7 +137,23 @@ impl VelocityCorrelation {
             cutoff: None,
             members: Vec::new(),
             by_x: ByX::default(),
+            relative: None,
+            shifted: Vec::new(),
         }
+    }
+
+    /// Also measures C(R) of `v_x` less the layer's mean `v_x` in each
+    /// sample (tables [`Self::relative_table_of`]). To be called before the
+    /// first sample.
+    pub fn with_relative(mut self) -> Self {
+        let rows = self.bins + 1;
+        self.relative = Some(
+            self.layers
+                .keys()
+                .map(|&j| (j, LayerCorrelation::new(rows, 0)))
+                .collect(),
+        );
+        self
     }
 
     /// The same measurement for distances below `max_distance` only,
@@ -134,7 +165,9 @@ impl VelocityCorrelation {
         if bins < self.bins && cutoff < 0.5 * self.width {
             self.bins = bins;
             self.cutoff = Some(cutoff);
-            for l in self.layers.values_mut() {
+            let layers = self.layers.values_mut();
+            let relative = self.relative.iter_mut().flat_map(|r| r.values_mut());
+            for l in layers.chain(relative) {
                 *l = LayerCorrelation::new(bins + 1, self.blocks_done);
             }
         }
@@ -163,7 +196,16 @@ impl VelocityCorrelation {
 
     /// The table of layer `j` under `name`, if measured and non-empty.
     pub fn table_of(&self, j: usize, name: &str) -> Option<Table> {
-        let l = self.layers.get(&j)?;
+        self.table_from(self.layers.get(&j)?, name)
+    }
+
+    /// The relative reading's table of layer `j` (C(R) of `v_x` less the
+    /// layer's mean per sample), if measured and non-empty.
+    pub fn relative_table_of(&self, j: usize, name: &str) -> Option<Table> {
+        self.table_from(self.relative.as_ref()?.get(&j)?, name)
+    }
+
+    fn table_from(&self, l: &LayerCorrelation, name: &str) -> Option<Table> {
         let c0 = l.totals[0][0] + l.scratch[0][0];
         let n0 = l.totals[0][1] + l.scratch[0][1];
         if n0 == 0.0 {
@@ -332,6 +374,54 @@ fn sweep_within(
     }
 }
 
+/// One layer's pair sums into `acc` (row 0 the self term, then the R
+/// bins): every pair, or with a cutoff only the pairs closer than it.
+#[derive(Clone, Copy, Debug)]
+struct Pairs {
+    w: f64,
+    dr: f64,
+    /// The last R bin's index less one, as a float (exact).
+    top: f64,
+    cutoff: Option<f64>,
+}
+
+impl Pairs {
+    fn accumulate(&self, m: &[(f64, f64)], by_x: &mut ByX, acc: &mut [[f64; 2]]) {
+        let Pairs { w, dr, top, cutoff } = *self;
+        if let Some(cutoff) = cutoff {
+            sweep_within(m, by_x, w, dr, top, cutoff, acc);
+            return;
+        }
+        // All pairs, in the order (a, b > a) of the disks, so the sums
+        // are the same to the last bit as any pair-by-pair visit in
+        // this order. Binning by sorted x or prefix sums does not pay
+        // here: a dense layer holds about one disk per unit length, so
+        // a disk has only ~2 partners per bin of width 1.
+        for (a, &(xa, va)) in m.iter().enumerate() {
+            acc[0][0] += va * va;
+            acc[0][1] += 1.0;
+            for &(xb, vb) in &m[a + 1..] {
+                let d = (xa - xb).abs();
+                // Minimum image, the modulo's `if d > L_x/2 { w - d }`:
+                // w - d is exact for d > L_x/2 (Sterbenz) and then below
+                // d; for d <= L_x/2 it rounds to >= L_x/2 >= d. Written
+                // as a comparison of the two it is one `minsd`.
+                let e = w - d;
+                let dx = if e < d { e } else { d };
+                // dx / dr >= 0, so the truncating cast is the floor;
+                // clamping before it (floor is monotone) is the same as
+                // min(floor, bins - 1), and a `minsd` instead of a branch.
+                let q = dx / dr;
+                let q = if q < top { q } else { top };
+                let r = q as u32 as usize + 1;
+                let cell = &mut acc[r];
+                cell[0] += va * vb;
+                cell[1] += 1.0;
+            }
+        }
+    }
+}
+
 impl Accumulator for VelocityCorrelation {
     fn sample(&mut self, s: &Snapshot<'_>) {
         let take = self.seen.is_multiple_of(self.stride);
@@ -363,6 +453,14 @@ impl Accumulator for VelocityCorrelation {
             }
         }
         let (dr, bins) = (self.dr, self.bins);
+        // The last R bin's index less one, as a float (exact).
+        let top = (bins - 1) as f64;
+        let kernel = Pairs {
+            w,
+            dr,
+            top,
+            cutoff: self.cutoff,
+        };
         for (j, m) in self.members.iter().enumerate() {
             if m.is_empty() {
                 continue;
@@ -372,45 +470,22 @@ impl Accumulator for VelocityCorrelation {
                 .layers
                 .entry(j)
                 .or_insert_with(|| LayerCorrelation::new(bins + 1, blocks_done));
-            let acc = &mut l.scratch[..=bins];
-            // The last R bin's index less one, as a float (exact).
-            let top = (bins - 1) as f64;
-            if let Some(cutoff) = self.cutoff {
-                sweep_within(m, &mut self.by_x, w, dr, top, cutoff, acc);
-                continue;
-            }
-            // All pairs, in the order (a, b > a) of the disks, so the sums
-            // are the same to the last bit as any pair-by-pair visit in
-            // this order. Binning by sorted x or prefix sums does not pay
-            // here: a dense layer holds about one disk per unit length, so
-            // a disk has only ~2 partners per bin of width 1.
-            for (a, &(xa, va)) in m.iter().enumerate() {
-                acc[0][0] += va * va;
-                acc[0][1] += 1.0;
-                for &(xb, vb) in &m[a + 1..] {
-                    let d = (xa - xb).abs();
-                    // Minimum image, the modulo's `if d > L_x/2 { w - d }`:
-                    // w - d is exact for d > L_x/2 (Sterbenz) and then below
-                    // d; for d <= L_x/2 it rounds to >= L_x/2 >= d. Written
-                    // as a comparison of the two it is one `minsd`.
-                    let e = w - d;
-                    let dx = if e < d { e } else { d };
-                    // dx / dr >= 0, so the truncating cast is the floor;
-                    // clamping before it (floor is monotone) is the same as
-                    // min(floor, bins - 1), and a `minsd` instead of a branch.
-                    let q = dx / dr;
-                    let q = if q < top { q } else { top };
-                    let r = q as u32 as usize + 1;
-                    let cell = &mut acc[r];
-                    cell[0] += va * vb;
-                    cell[1] += 1.0;
-                }
+            kernel.accumulate(m, &mut self.by_x, &mut l.scratch[..=bins]);
+            if let Some(relative) = &mut self.relative {
+                let mean = m.iter().map(|&(_, v)| v).sum::<f64>() / m.len() as f64;
+                self.shifted.clear();
+                self.shifted.extend(m.iter().map(|&(x, v)| (x, v - mean)));
+                let l = relative
+                    .entry(j)
+                    .or_insert_with(|| LayerCorrelation::new(bins + 1, blocks_done));
+                kernel.accumulate(&self.shifted, &mut self.by_x, &mut l.scratch[..=bins]);
             }
         }
         self.in_block += 1;
         if self.in_block == self.block {
             let inv = 1.0 / self.block as f64;
-            for l in self.layers.values_mut() {
+            let relative = self.relative.iter_mut().flat_map(|r| r.values_mut());
+            for l in self.layers.values_mut().chain(relative) {
                 for r in 0..l.scratch.len() {
                     let [a, b] = l.scratch[r];
                     l.blocks[r].push(&[a * inv, b * inv]);
@@ -426,14 +501,19 @@ impl Accumulator for VelocityCorrelation {
 
     fn estimates(&self, _out: &mut BTreeMap<String, Estimate>) {}
 
-    /// One vx_correlation_y<h>.csv per requested height.
+    /// One vx_correlation_y<h>.csv per requested height (and, with the
+    /// relative reading, vx_correlation_relative_y<h>.csv).
     fn tables(&self, out: &mut Vec<Table>) {
         for &h in &self.heights {
-            if let Layer::In(j) = self.grid.of(h)
-                && let Some(t) =
-                    self.table_of(j, &format!("vx_correlation_{}.csv", height_label(h)))
-            {
-                out.push(t);
+            if let Layer::In(j) = self.grid.of(h) {
+                let label = height_label(h);
+                if let Some(t) = self.table_of(j, &format!("vx_correlation_{label}.csv")) {
+                    out.push(t);
+                }
+                let name = format!("vx_correlation_relative_{label}.csv");
+                if let Some(t) = self.relative_table_of(j, &name) {
+                    out.push(t);
+                }
             }
         }
     }
@@ -852,5 +932,76 @@ mod tests {
         // Pairs per sample: 20 at each distance 1..9, 10 at distance 10.
         let total: f64 = t.rows[1..].iter().map(|r| r[4]).sum();
         assert_eq!(total, 64.0 * 190.0);
+    }
+
+    #[test]
+    fn a_drifting_layer_reads_its_drift_raw_and_minus_one_over_n_relative() {
+        // One layer of n disks; each sample every disk has v = V + e, V a
+        // common drift (sd s_v) and e independent noise (sd s). Raw C(R > 0)
+        // = s_v^2 at every R; relative (v less the layer's mean) C(R > 0) =
+        // -s^2 / n and C(0) = s^2 (1 - 1/n), whatever the drift. With and
+        // without a cutoff: the relative reading runs the same kernel.
+        let (n, width, samples) = (40usize, 40.0, 4000usize);
+        let (s_v, s) = (0.3, 1.0);
+        for cutoff in [None, Some(8.0)] {
+            let mut r = rng(5);
+            let mut c = VelocityCorrelation::new(unit_layers(), width, 2.0, 1.0, &[0.5], 100)
+                .with_relative();
+            if let Some(d) = cutoff {
+                c = c.with_max_distance(d);
+            }
+            let snaps: Vec<Snap> = (0..samples)
+                .map(|_| {
+                    let drift = s_v * gaussian(&mut r);
+                    let pos = (0..n)
+                        .map(|_| Vec2::new(width * uniform_open(&mut r), 0.5))
+                        .collect();
+                    let vel = (0..n)
+                        .map(|_| Vec2::new(drift + s * gaussian(&mut r), 0.0))
+                        .collect();
+                    (pos, vel)
+                })
+                .collect();
+            feed(&mut c, &snaps);
+            let raw = c.table_of(0, "raw.csv").unwrap();
+            let rel = c.relative_table_of(0, "rel.csv").unwrap();
+            assert_eq!(raw.rows.len(), rel.rows.len());
+            let nf = n as f64;
+            let within = |got: f64, err: f64, want: f64, what: &str| {
+                assert!(err > 0.0 && err.is_finite(), "{what}: error {err}");
+                assert!(
+                    (got - want).abs() < 4.0 * err,
+                    "{what}: {got} +- {err}, want {want} (cutoff {cutoff:?})"
+                );
+            };
+            within(
+                rel.rows[0][1],
+                rel.rows[0][2],
+                s * s * (1.0 - 1.0 / nf),
+                "rel C(0)",
+            );
+            within(
+                raw.rows[0][1],
+                raw.rows[0][2],
+                s_v * s_v + s * s,
+                "raw C(0)",
+            );
+            for (a, b) in raw.rows[1..].iter().zip(&rel.rows[1..]) {
+                assert_eq!(a[4], b[4], "the same pairs in both readings");
+                within(a[1], a[2], s_v * s_v, &format!("raw C({})", a[0]));
+                within(b[1], b[2], -s * s / nf, &format!("rel C({})", b[0]));
+            }
+            // Tables of the requested height come in both readings.
+            let mut tables = Vec::new();
+            c.tables(&mut tables);
+            let names: Vec<_> = tables.iter().map(|t| t.name.as_str()).collect();
+            assert_eq!(
+                names,
+                [
+                    "vx_correlation_y0.5.csv",
+                    "vx_correlation_relative_y0.5.csv"
+                ]
+            );
+        }
     }
 }

@@ -70,6 +70,39 @@ struct Fits {
     layer: usize,
     free: Option<FitResult>,
     fixed: Option<FitResult>,
+    /// Jackknife errors over segments of (sigma_G, x0/sigma_G, beta, p,
+    /// flatness), free and held fit, and the number of segments.
+    jackknife: Option<Jackknife>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Jackknife {
+    segments: usize,
+    free: [f64; 5],
+    fixed: [f64; 5],
+}
+
+/// The delete-one-group jackknife error of each of the `K` leave-one-out
+/// values `v[k][i]`: sqrt((K - 1) / K sum_k (v_k - mean)^2); NaN where a
+/// fit failed.
+fn jackknife_errors(v: &[Option<[f64; 5]>]) -> [f64; 5] {
+    let k = v.len() as f64;
+    let mut out = [f64::NAN; 5];
+    if v.iter().any(Option::is_none) || v.len() < 2 {
+        return out;
+    }
+    let v: Vec<[f64; 5]> = v.iter().flatten().copied().collect();
+    for (i, o) in out.iter_mut().enumerate() {
+        let mean = v.iter().map(|x| x[i]).sum::<f64>() / k;
+        let ss: f64 = v.iter().map(|x| (x[i] - mean).powi(2)).sum();
+        *o = ((k - 1.0) / k * ss).sqrt();
+    }
+    out
+}
+
+fn fit_values(r: &FitResult) -> [f64; 5] {
+    let a = r.law.to_array();
+    [a[0], a[1], a[2], a[3], r.flatness.value]
 }
 
 impl Observables {
@@ -123,6 +156,7 @@ impl Observables {
                 v.max_height.unwrap_or(tracked),
                 &pdf_heights,
             )
+            .with_segments_if(spec.fit.enabled, spec.fit.segments)
         });
         let c = &spec.velocity_correlation;
         let correlation = c.enabled.then(|| {
@@ -135,10 +169,11 @@ impl Observables {
                 spec.block,
             )
             .with_stride(c.stride);
-            match c.max_distance {
+            let v = match c.max_distance {
                 Some(r) => v.with_max_distance(r),
                 None => v,
-            }
+            };
+            if c.relative { v.with_relative() } else { v }
         });
         let events = spec.events.enabled.then(|| Events::new(system));
         let ts = &spec.time_series;
@@ -202,10 +237,26 @@ impl Observables {
             x0_over_sigma_g: self.spec.fit.fixed_x0_over_sigma_g,
             beta: self.spec.fit.fixed_beta,
         };
+        let parts = pdf.leave_one_out(layer);
+        let jackknife = (!parts.is_empty()).then(|| {
+            let over = |held: Held| -> [f64; 5] {
+                let v: Vec<_> = parts
+                    .iter()
+                    .map(|h| fit(h, pdf.bins(), held).map(|r| fit_values(&r)))
+                    .collect();
+                jackknife_errors(&v)
+            };
+            Jackknife {
+                segments: parts.len(),
+                free: over(Held::None),
+                fixed: over(held),
+            }
+        });
         Some(Fits {
             layer,
             free: fit(hist, pdf.bins(), Held::None),
             fixed: fit(hist, pdf.bins(), held),
+            jackknife,
         })
     }
 
@@ -237,38 +288,38 @@ impl Observables {
         {
             out.insert("fit_measured_flatness".into(), p.layer(f.layer).flatness);
         }
+        // With segments the errors are the jackknife's; the Fisher errors
+        // stay beside them as `<name>_fisher` (their ratio is the
+        // statistical inefficiency the Fisher matrix leaves out).
+        let jack = f.jackknife;
+        if let Some(j) = jack {
+            out.insert("fit_segments".into(), exact(j.segments as f64));
+        }
+        let mut put = |name: &str, value: f64, fisher: f64, jackknifed: Option<f64>| {
+            let error = jackknifed.unwrap_or(fisher);
+            out.insert(name.to_string(), Estimate { value, error });
+            if jackknifed.is_some() {
+                let error = fisher;
+                out.insert(format!("{name}_fisher"), Estimate { value, error });
+            }
+        };
         if let Some(r) = &f.free {
             let a = r.law.to_array();
             for (i, name) in ["fit_sigma_g", "fit_x0_over_sigma_g", "fit_beta", "fit_p"]
                 .iter()
                 .enumerate()
             {
-                out.insert(
-                    name.to_string(),
-                    Estimate {
-                        value: a[i],
-                        error: r.errors[i],
-                    },
-                );
+                put(name, a[i], r.errors[i], jack.map(|j| j.free[i]));
             }
-            out.insert("fit_flatness".into(), r.flatness);
+            let fl = r.flatness;
+            put("fit_flatness", fl.value, fl.error, jack.map(|j| j.free[4]));
         }
         if let Some(r) = &f.fixed {
-            out.insert(
-                "fit_fixed_sigma_g".into(),
-                Estimate {
-                    value: r.law.sigma_g,
-                    error: r.errors[0],
-                },
-            );
-            out.insert(
-                "fit_fixed_p".into(),
-                Estimate {
-                    value: r.law.p,
-                    error: r.errors[3],
-                },
-            );
-            out.insert("fit_fixed_flatness".into(), r.flatness);
+            let jf = |i: usize| jack.map(|j| j.fixed[i]);
+            put("fit_fixed_sigma_g", r.law.sigma_g, r.errors[0], jf(0));
+            put("fit_fixed_p", r.law.p, r.errors[3], jf(3));
+            let fl = r.flatness;
+            put("fit_fixed_flatness", fl.value, fl.error, jf(4));
         }
     }
 
@@ -293,6 +344,10 @@ impl Observables {
         if let Some(c) = &self.correlation {
             c.tables(&mut out);
             if let Some(t) = amax.and_then(|j| c.table_of(j, "vx_correlation.csv")) {
+                out.push(t);
+            }
+            let name = "vx_correlation_relative.csv";
+            if let Some(t) = amax.and_then(|j| c.relative_table_of(j, name)) {
                 out.push(t);
             }
             if self.spec.velocity_correlation.all_layers {

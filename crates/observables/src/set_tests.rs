@@ -82,11 +82,14 @@ fn all_on() -> ObservablesSpec {
         bins = 81
         v_max = 0.5
         heights = [2.5]
+        [fit]
+        segments = 2
         [velocity_correlation]
         enabled = true
         heights = [0.5]
         stride = 3
         all_layers = true
+        relative = true
         [events]
         enabled = true
         [time_series]
@@ -352,4 +355,83 @@ fn fits_kept_for_the_report_are_redone_after_a_sample() {
             .map(|t| t.rows)
     };
     assert_eq!(fit_rows(&asked), fit_rows(&fresh));
+}
+
+/// `samples` snapshots of `n` disks in the layer at y = 0.5, each disk's
+/// v_x drawn from the paper's two-component law and kept for `hold`
+/// samples: counts correlated in time, `hold` samples per independent draw.
+fn held_draws(o: &mut Observables, seed: u64, n: usize, samples: u64, hold: u64) {
+    let info = crate::testutil::column_info(n, 1000.0);
+    let mut r = rng(seed);
+    let images = vec![0i64; n];
+    let pos: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f64 + 0.5, 0.5)).collect();
+    let mut vel = vec![Vec2::zeros(); n];
+    for s in 0..samples {
+        if s % hold == 0 {
+            for v in &mut vel {
+                v.x = crate::testutil::two_component(&mut r, 0.048, 0.048 * 1.7, 0.85, 0.25);
+            }
+        }
+        o.sample(&Snapshot {
+            time: s as f64,
+            index: s,
+            positions: &pos,
+            velocities: &vel,
+            images: &images,
+            info: &info,
+        });
+    }
+}
+
+#[test]
+fn fit_errors_from_segments_cover_the_spread_of_repeats_of_correlated_counts() {
+    // Each draw is held for 16 samples, so the Fisher errors (counts taken
+    // as independent) are 4 times too small; the jackknife over 4 to 8
+    // segments of ~100 samples sees the real spread. Over 10 repeats the
+    // ratio spread / error is 1 within ~0.25 (10 repeats, errors from 4-8
+    // segments each): [0.6, 1.6] passes that and fails the Fisher errors.
+    let spec = spec(
+        r#"
+        [vx_pdf]
+        bins = 81
+        v_max = 0.5
+        [fit]
+        height = 0.5
+        segments = 4
+        [velocity_correlation]
+        enabled = false
+        "#,
+    );
+    let info = crate::testutil::column_info(200, 1000.0);
+    let names = ["fit_sigma_g", "fit_p", "fit_fixed_p"];
+    let mut values = vec![Vec::new(); names.len()];
+    let (mut jack, mut fisher) = (vec![0.0; names.len()], vec![0.0; names.len()]);
+    let repeats = 10;
+    for rep in 0..repeats {
+        let mut o = Observables::new(&spec, &info).unwrap();
+        held_draws(&mut o, 300 + rep, 200, 600, 16);
+        let e = o.estimates();
+        let k = e["fit_segments"].value;
+        assert!((4.0..8.0).contains(&k), "{k} segments");
+        for (i, name) in names.iter().enumerate() {
+            values[i].push(e[*name].value);
+            jack[i] += e[*name].error.powi(2) / repeats as f64;
+            fisher[i] += e[&format!("{name}_fisher")].error.powi(2) / repeats as f64;
+        }
+    }
+    for (i, name) in names.iter().enumerate() {
+        let v = &values[i];
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+        let (j, f) = (sd / jack[i].sqrt(), sd / fisher[i].sqrt());
+        eprintln!("{name}: spread / jackknife error {j:.2}, spread / Fisher error {f:.2}");
+        assert!(
+            (0.6..1.6).contains(&j),
+            "{name}: spread / jackknife error = {j}"
+        );
+        assert!(
+            f > 2.0,
+            "{name}: the Fisher error should miss the correlation ({f})"
+        );
+    }
 }

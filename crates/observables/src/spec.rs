@@ -139,6 +139,11 @@ pub struct FitSpec {
     pub fixed_x0_over_sigma_g: f64,
     /// beta of the held fit. Default 0.85.
     pub fixed_beta: f64,
+    /// With K >= 2, the fits' errors come from a delete-one-segment
+    /// jackknife over K to 2K equal segments of the run (the spread of the
+    /// fit over time), not from the Fisher matrix of the counts, which
+    /// treats time-correlated samples as independent. Default 0: Fisher.
+    pub segments: usize,
 }
 
 impl Default for FitSpec {
@@ -148,6 +153,7 @@ impl Default for FitSpec {
             height: None,
             fixed_x0_over_sigma_g: 1.7,
             fixed_beta: 0.85,
+            segments: 0,
         }
     }
 }
@@ -177,6 +183,10 @@ pub struct CorrelationSpec {
     /// `vx_correlation_layers.csv` (the layers are measured anyway, so that
     /// H_Amax can be chosen at the end). Default false.
     pub all_layers: bool,
+    /// Also measure C(R) of v_x less the layer's mean v_x in each sample
+    /// (our reading beside the paper's raw one; doubles the cost), written
+    /// as `vx_correlation_relative.csv` at H_Amax. Default false.
+    pub relative: bool,
 }
 
 impl Default for CorrelationSpec {
@@ -189,6 +199,7 @@ impl Default for CorrelationSpec {
             heights: Vec::new(),
             stride: 1,
             all_layers: false,
+            relative: false,
         }
     }
 }
@@ -335,6 +346,13 @@ impl ObservablesSpec {
         positive("fit.fixed_x0_over_sigma_g", f.fixed_x0_over_sigma_g)?;
         if !(f.fixed_beta.is_finite() && (0.1..=10.0).contains(&f.fixed_beta)) {
             return Err(out_of_range("fit.fixed_beta", f.fixed_beta, "0.1 to 10"));
+        }
+        if f.segments == 1 || f.segments > 1000 {
+            return Err(out_of_range(
+                "fit.segments",
+                f.segments,
+                "0 (off) or 2 to 1000",
+            ));
         }
         let c = &self.velocity_correlation;
         positive("velocity_correlation.bin_width", c.bin_width)?;

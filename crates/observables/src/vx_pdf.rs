@@ -1,6 +1,13 @@
 //! Histograms of v_x (in sqrt(kT_w/m)) per layer, for the PDF at H_Amax
 //! (chosen at the end, so every layer below a tracking height is kept), at
 //! requested heights, and over all disks.
+//!
+//! With `with_segments(K)` the layers' cumulative counts are also recorded
+//! at segment boundaries, between K and 2K segments of equal length in
+//! samples (the length doubles, dropping every other boundary, whenever 2K
+//! are recorded), so that a fit's error can come from the spread over
+//! segments (a delete-one-segment jackknife) instead of from the Fisher
+//! matrix of counts that are strongly correlated in time.
 
 use std::collections::BTreeMap;
 
@@ -115,6 +122,63 @@ pub struct VxPdf {
     heights: Vec<f64>,
     /// All disks.
     all: Histogram,
+    /// Cumulative layer counts at segment boundaries (absent: not kept).
+    #[serde(default)]
+    segments: Option<Segments>,
+}
+
+/// The layers' cumulative histograms at the ends of equal segments.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Segments {
+    /// At least this many complete segments once the run is long enough.
+    least: usize,
+    /// Samples per segment.
+    len: u64,
+    /// Samples so far.
+    samples: u64,
+    /// The cumulative layers at each boundary, in order.
+    #[serde(with = "boundaries")]
+    ends: Vec<Vec<Option<Histogram>>>,
+}
+
+/// Each boundary stored as the layer map of `crate::layers::by_layer`.
+mod boundaries {
+    use super::Histogram;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct One(#[serde(with = "crate::layers::by_layer")] Vec<Option<Histogram>>);
+
+    pub fn serialize<S: Serializer>(v: &[Vec<Option<Histogram>>], s: S) -> Result<S::Ok, S::Error> {
+        let ones: Vec<One> = v.iter().map(|l| One(l.clone())).collect();
+        ones.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Vec<Vec<Option<Histogram>>>, D::Error> {
+        Ok(Vec::<One>::deserialize(d)?
+            .into_iter()
+            .map(|o| o.0)
+            .collect())
+    }
+}
+
+impl Segments {
+    /// Called after each sample with the layers as they now stand.
+    fn after_sample(&mut self, layers: &[Option<Histogram>]) {
+        self.samples += 1;
+        if !self.samples.is_multiple_of(self.len) {
+            return;
+        }
+        self.ends.push(layers.to_vec());
+        if self.ends.len() == 2 * self.least {
+            // Keep the boundaries at even multiples of the length.
+            let ends = std::mem::take(&mut self.ends);
+            self.ends = ends.into_iter().skip(1).step_by(2).collect();
+            self.len *= 2;
+        }
+    }
 }
 
 /// The name a height takes in a file name: `12` for 12.0, `12.5` for 12.5.
@@ -154,7 +218,67 @@ impl VxPdf {
             layers,
             heights: heights.to_vec(),
             all: Histogram::new(bins),
+            segments: None,
         }
+    }
+
+    /// Also records the layers at the ends of at least `least` (>= 2)
+    /// equal segments (once the run has that many samples). To be called
+    /// before the first sample.
+    pub fn with_segments(mut self, least: usize) -> Self {
+        self.segments = Some(Segments {
+            least: least.max(2),
+            len: 1,
+            samples: 0,
+            ends: Vec::new(),
+        });
+        self
+    }
+
+    /// [`Self::with_segments`] when `on` and `least` > 0.
+    pub fn with_segments_if(self, on: bool, least: usize) -> Self {
+        if on && least > 0 {
+            self.with_segments(least)
+        } else {
+            self
+        }
+    }
+
+    /// For each complete segment, layer `j`'s histogram of every sample
+    /// except that segment's (for a delete-one-segment jackknife); empty
+    /// without segments or before two segments are complete.
+    pub fn leave_one_out(&self, j: usize) -> Vec<Histogram> {
+        let Some(seg) = &self.segments else {
+            return Vec::new();
+        };
+        let Some(total) = self.layer(j) else {
+            return Vec::new();
+        };
+        if seg.ends.len() < 2 {
+            return Vec::new();
+        }
+        let empty = Histogram::new(self.bins.bins);
+        let at = |k: usize| -> &Histogram {
+            seg.ends[k]
+                .get(j)
+                .and_then(Option::as_ref)
+                .unwrap_or(&empty)
+        };
+        (0..seg.ends.len())
+            .map(|k| {
+                let end = at(k);
+                let start = if k == 0 { &empty } else { at(k - 1) };
+                // total - (end - start), count by count.
+                let minus = |t: u64, e: u64, s: u64| t - (e - s);
+                Histogram {
+                    counts: (0..self.bins.bins)
+                        .map(|i| minus(total.counts[i], end.counts[i], start.counts[i]))
+                        .collect(),
+                    under: minus(total.under, end.under, start.under),
+                    over: minus(total.over, end.over, start.over),
+                }
+            })
+            .collect()
     }
 
     /// The bins.
@@ -199,6 +323,9 @@ impl Accumulator for VxPdf {
                     h.add(&self.bins, v.x);
                 }
             }
+        }
+        if let Some(seg) = &mut self.segments {
+            seg.after_sample(&self.layers);
         }
     }
 
