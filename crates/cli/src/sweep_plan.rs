@@ -59,13 +59,19 @@ pub fn points(spec: &SweepSpec, base_seed: u64) -> Vec<Point> {
     let last = spec.param.rsplit('.').next().unwrap_or("p");
     let mut out = Vec::new();
     for (index, &value) in spec.values.iter().enumerate() {
-        for replica in 0..spec.replicas {
+        let extras = || {
+            spec.extra
+                .iter()
+                .filter(|e| e.values.iter().any(|&v| same(v, value)))
+        };
+        let replicas = extras()
+            .filter_map(|e| e.replicas)
+            .fold(spec.replicas, u32::max);
+        for replica in 0..replicas {
             let seed = point_seed(base_seed, index, replica);
             let mut overrides = spec.sets.clone();
-            for e in &spec.extra {
-                if e.values.iter().any(|&v| same(v, value)) {
-                    overrides.extend(e.set.iter().cloned());
-                }
+            for e in extras() {
+                overrides.extend(e.set.iter().cloned());
             }
             overrides.push(format!("{}={}", spec.param, value_text(value)));
             overrides.push(format!("run.seed={seed}"));
@@ -104,6 +110,34 @@ mod tests {
         // The rule is part of the manifest's promise: pin one value.
         assert_eq!(point_seed(1, 0, 0), point_seed(1, 0, 0));
         assert_ne!(point_seed(1, 0, 0), point_seed(2, 0, 0));
+    }
+
+    #[test]
+    fn an_extra_with_replicas_repeats_only_its_values_and_keeps_the_seeds() {
+        let mut spec = SweepSpec {
+            sweep_file: None,
+            scene: "s.toml".into(),
+            param: "gravity.g".into(),
+            values: vec![0.01, 0.004, 0.002],
+            replicas: 1,
+            sets: Vec::new(),
+            extra: Vec::new(),
+            out: "out".into(),
+            checkpoint_seconds: 60.0,
+        };
+        let one = points(&spec, 7);
+        spec.extra.push(crate::sweep_spec::Extra {
+            values: vec![0.004],
+            set: Vec::new(),
+            replicas: Some(3),
+        });
+        let more = points(&spec, 7);
+        let reps: Vec<(usize, u32)> = more.iter().map(|p| (p.index, p.replica)).collect();
+        assert_eq!(reps, [(0, 0), (1, 0), (1, 1), (1, 2), (2, 0)]);
+        // Replica 0 of every value is the point it was without the extra.
+        for p in &one {
+            assert!(more.contains(p), "{} changed", p.name);
+        }
     }
 
     #[test]

@@ -17,7 +17,12 @@ pub struct Extra {
     /// The parameter values it applies to.
     pub values: Vec<f64>,
     /// `key=value` overrides, as with `--set`.
+    #[serde(default)]
     pub set: Vec<String>,
+    /// At least this many replicas of these values (the sweep's own
+    /// `replicas` elsewhere): more repeats where the phases change.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replicas: Option<u32>,
 }
 
 /// A sweep file's `[sweep]` table.
@@ -173,6 +178,16 @@ fn check(spec: &SweepSpec) -> Result<()> {
         return Err(input(format!(
             "sweep: replicas = {} is out of range: allowed is 1 to 1000",
             spec.replicas
+        )));
+    }
+    if let Some(r) = spec
+        .extra
+        .iter()
+        .filter_map(|e| e.replicas)
+        .find(|&r| r == 0 || r > 1000)
+    {
+        return Err(input(format!(
+            "sweep: extra replicas = {r} is out of range: allowed is 1 to 1000"
         )));
     }
     if !(spec.checkpoint_seconds.is_finite() && spec.checkpoint_seconds >= 0.0) {
