@@ -120,6 +120,37 @@ pub struct PlotArgs {
     no_svg: bool,
 }
 
+/// `edisks pack`.
+#[derive(Debug, Args)]
+pub struct PackArgs {
+    /// The sweep folder (holds manifest.json).
+    sweep: PathBuf,
+    /// The packed folder (made if absent; points already there are kept).
+    dest: PathBuf,
+    /// Compressed tables larger than this many MB are dropped, except at
+    /// --full-at.
+    #[arg(long, value_name = "MB", default_value_t = 1.5)]
+    max_mb: f64,
+    /// Comma-separated values of the swept parameter whose points keep
+    /// every table (e.g. the figures' panels).
+    #[arg(long, value_name = "LIST")]
+    full_at: Option<String>,
+}
+
+/// Runs `edisks pack`: 0 done, 2 bad input.
+pub fn pack(a: PackArgs) -> ExitCode {
+    let full_at = match a.full_at.as_deref().map(crate::sweep_spec::parse_list) {
+        Some(Ok(v)) => v,
+        Some(Err(e)) => return finish(Err(e)),
+        None => Vec::new(),
+    };
+    let opts = crate::pack::PackOptions {
+        max_bytes: (a.max_mb * 1e6) as u64,
+        full_at,
+    };
+    finish(crate::pack::pack(&a.sweep, &a.dest, &opts))
+}
+
 fn finish(r: anyhow::Result<String>) -> ExitCode {
     match r {
         Ok(line) => {

@@ -23,6 +23,7 @@ mod markdown;
 mod merge;
 mod outdir;
 mod overrides;
+mod pack;
 mod paper;
 mod phases;
 mod plot;
@@ -66,6 +67,9 @@ enum Command {
     Report(cli_sweep::ReportArgs),
     /// Draw a sweep's figures only.
     Plot(cli_sweep::PlotArgs),
+    /// Copy what a report reads of a sweep's finished points into a folder
+    /// to commit (large tables compressed; no checkpoints or snapshots).
+    Pack(cli_sweep::PackArgs),
 }
 
 #[derive(Debug, Args)]
@@ -108,6 +112,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => return cli_sweep::sweep(a),
         Command::Report(a) => return cli_sweep::report(a),
         Command::Plot(a) => return cli_sweep::plot(a),
+        Command::Pack(a) => return cli_sweep::pack(a),
     };
     let result = run(args);
     match result {

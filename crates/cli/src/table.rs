@@ -15,10 +15,10 @@ pub struct Table {
 }
 
 impl Table {
-    /// Reads `path`.
+    /// Reads `path`, or `path.gz` beside it (a packed study, see
+    /// [`crate::pack`]).
     pub fn read(path: &Path) -> Result<Table> {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let text = crate::pack::read_table_text(path)?;
         Table::parse(&text).with_context(|| format!("parsing {}", path.display()))
     }
 

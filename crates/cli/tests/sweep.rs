@@ -356,3 +356,89 @@ fn every_shipped_sweep_file_plans() {
     }
     assert!(planned >= 4, "found {planned} sweep files");
 }
+
+#[test]
+fn a_packed_sweep_reports_what_the_sweep_reports() {
+    // A finished smoke sweep, packed with every table kept (-> compressed
+    // where large), reads back to the same sweep.csv and report (but for
+    // the folder names it prints); a pack with a tiny limit drops the large
+    // tables and records them; packing again keeps what is packed.
+    let dir = scratch("pack");
+    let smoke = smoke();
+    let smoke = smoke.to_str().unwrap();
+    ok(&edisks_cmd(&dir, &["sweep", smoke, "--out", "out-a", "-q"])
+        .output()
+        .unwrap());
+    ok(&edisks_cmd(&dir, &["pack", "out-a", "out-b"])
+        .output()
+        .unwrap());
+    let point = dir.join("out-b/points/000-g0.04-r0");
+    assert!(point.join("summary.json").is_file());
+    assert!(point.join("surface_pattern.csv.gz").is_file());
+    for never in ["checkpoint.json", "state.json", "final.xyz"] {
+        assert!(!point.join(never).exists(), "{never} packed");
+    }
+    for d in ["out-a", "out-b"] {
+        let md = format!("{d}/report.md");
+        ok(
+            &edisks_cmd(&dir, &["report", d, "--markdown", &md, "--no-figures"])
+                .output()
+                .unwrap(),
+        );
+    }
+    let read = |p: &str| std::fs::read_to_string(dir.join(p)).unwrap();
+    assert_eq!(read("out-a/sweep.csv"), read("out-b/sweep.csv"));
+    let strip = |t: String, d: &str| t.replace(d, "DIR");
+    let (a, b) = (
+        strip(read("out-a/report.md"), "out-a"),
+        strip(read("out-b/report.md"), "out-b"),
+    );
+    // The cost line reads the summaries' write times: packed, they are
+    // pack.json's record of the originals, so it agrees too.
+    assert_eq!(a, b);
+
+    let tiny = edisks_cmd(
+        &dir,
+        &[
+            "pack",
+            "out-a",
+            "tiny",
+            "--max-mb",
+            "0.001",
+            "--full-at",
+            "0.04",
+        ],
+    )
+    .output()
+    .unwrap();
+    ok(&tiny);
+    let record: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("tiny/pack.json")).unwrap()).unwrap();
+    let dropped = record["dropped"].as_array().unwrap();
+    assert!(!dropped.is_empty());
+    assert!(
+        dropped
+            .iter()
+            .all(|d| !d["point"].as_str().unwrap().contains("g0.04"))
+    );
+    for d in dropped {
+        let p = dir
+            .join("tiny")
+            .join(d["point"].as_str().unwrap())
+            .join(d["file"].as_str().unwrap());
+        assert!(!p.exists() && !p.with_extension("csv.gz").exists());
+    }
+    let again = ok(&edisks_cmd(&dir, &["pack", "out-a", "tiny"])
+        .output()
+        .unwrap());
+    assert!(
+        again.contains("0 point(s) packed") && again.contains("3 already there"),
+        "{again}"
+    );
+    let record2: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("tiny/pack.json")).unwrap()).unwrap();
+    assert_eq!(
+        record2["dropped"], record["dropped"],
+        "earlier drops are kept on record"
+    );
+}

@@ -1,0 +1,260 @@
+//! `edisks pack SWEEP DEST`: what a report needs of a sweep, small enough to
+//! commit. A clean clone holds no runs, and a study at the paper's length
+//! takes sessions; its finished points are packed and committed as they
+//! come, and `edisks report DEST` reads the packed folder as it reads the
+//! sweep (tables as `.csv` or `.csv.gz`).
+//!
+//! Per finished point: summary.json and every CSV table; a table larger
+//! than [`COMPRESS_ABOVE`] is gzip-compressed (the bytes inside are the
+//! run's, unchanged). A table still larger than the limit once compressed
+//! (the surface pattern and its spectrum, 5120 samples of 200 columns) is
+//! kept only at the values given by `--full-at` (the paper's figure
+//! panels) and listed in DEST/pack.json elsewhere: the summary keeps its
+//! scalars. Never copied: checkpoints, state files and snapshots
+//! (`final.xyz`), which a report does not read. Points not finished are
+//! left out; packing again adds the points finished since, and a point
+//! already packed is left as it is.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+
+use crate::envelope::write_atomic;
+use crate::error::input;
+use crate::manifest::Manifest;
+use crate::sweep_plan::same;
+
+/// Tables above this many bytes are compressed.
+pub const COMPRESS_ABOVE: u64 = 64 * 1024;
+
+/// What to pack.
+#[derive(Clone, Debug)]
+pub struct PackOptions {
+    /// Compressed tables above this many bytes are dropped, except at
+    /// `full_at`.
+    pub max_bytes: u64,
+    /// Parameter values (as in the sweep: g for gravity.g) whose points
+    /// keep every table.
+    pub full_at: Vec<f64>,
+}
+
+/// DEST/pack.json: what was left out, by point, and when each point's
+/// summary was written (a clone's files carry the time of the checkout,
+/// and the report's elapsed time of the study is read from these).
+#[derive(Debug, Default, Serialize)]
+struct PackRecord {
+    max_bytes: u64,
+    full_at: Vec<f64>,
+    dropped: Vec<Dropped>,
+    finished_at: BTreeMap<String, f64>,
+}
+
+#[derive(Debug, Serialize)]
+struct Dropped {
+    point: String,
+    file: String,
+    compressed_bytes: u64,
+}
+
+/// Packs the finished points of the sweep in `sweep` into `dest`; returns
+/// the result line.
+pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
+    let manifest = Manifest::read(sweep)?.ok_or_else(|| {
+        input(format!(
+            "{}: no manifest.json: not a sweep folder",
+            sweep.display()
+        ))
+    })?;
+    std::fs::create_dir_all(dest).with_context(|| format!("creating {}", dest.display()))?;
+    let mut record = PackRecord {
+        max_bytes: opts.max_bytes,
+        full_at: opts.full_at.clone(),
+        dropped: Vec::new(),
+        finished_at: finished_times(dest),
+    };
+    let (mut packed, mut kept, mut unfinished) = (0, 0, 0);
+    for e in &manifest.points {
+        let from = Manifest::point_dir(sweep, e);
+        let to = Manifest::point_dir(dest, e);
+        if !finished(&from) {
+            unfinished += 1;
+            continue;
+        }
+        if finished(&to) {
+            kept += 1;
+            continue;
+        }
+        let full = opts.full_at.iter().any(|&v| same(v, e.point.value));
+        std::fs::create_dir_all(&to).with_context(|| format!("creating {}", to.display()))?;
+        for file in tables(&from)? {
+            let src = from.join(&file);
+            let bytes =
+                std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
+            if bytes.len() as u64 <= COMPRESS_ABOVE {
+                write_atomic(&to.join(&file), &bytes)?;
+                continue;
+            }
+            let gz = gzip(&bytes)?;
+            if gz.len() as u64 > opts.max_bytes && !full {
+                record.dropped.push(Dropped {
+                    point: e.dir.clone(),
+                    file,
+                    compressed_bytes: gz.len() as u64,
+                });
+                continue;
+            }
+            write_atomic(&to.join(format!("{file}.gz")), &gz)?;
+        }
+        // The summary last: a packed point is complete once it is there.
+        let summary = std::fs::read(from.join("summary.json"))?;
+        write_atomic(&to.join("summary.json"), &summary)?;
+        if let Some(t) = modified(&from.join("summary.json")) {
+            record.finished_at.insert(e.dir.clone(), t);
+        }
+        packed += 1;
+    }
+    manifest.write(dest)?;
+    let old: Vec<Dropped> = read_record(dest)
+        .into_iter()
+        .filter(|d| {
+            !record
+                .dropped
+                .iter()
+                .any(|n| n.point == d.point && n.file == d.file)
+        })
+        .collect();
+    record.dropped.extend(old);
+    record
+        .dropped
+        .sort_by(|a, b| (&a.point, &a.file).cmp(&(&b.point, &b.file)));
+    let mut bytes = serde_json::to_vec_pretty(&record)?;
+    bytes.push(b'\n');
+    write_atomic(&dest.join("pack.json"), &bytes)?;
+    Ok(format!(
+        "edisks pack: {packed} point(s) packed into {}, {kept} already there, {unfinished} not finished",
+        dest.display()
+    ))
+}
+
+/// Whether `dir` holds a finished run (or a packed one).
+fn finished(dir: &Path) -> bool {
+    std::fs::read(dir.join("summary.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|s| s["complete"] == true)
+}
+
+/// The CSV tables of a run folder, by name.
+fn tables(dir: &Path) -> Result<Vec<String>> {
+    let mut out: Vec<String> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".csv"))
+        .collect();
+    out.sort();
+    Ok(out)
+}
+
+fn gzip(bytes: &[u8]) -> Result<Vec<u8>> {
+    let mut enc = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    enc.write_all(bytes)?;
+    Ok(enc.finish()?)
+}
+
+/// Seconds since the Unix epoch at which `path` was last written.
+fn modified(path: &Path) -> Option<f64> {
+    let t = std::fs::metadata(path).ok()?.modified().ok()?;
+    Some(t.duration_since(std::time::UNIX_EPOCH).ok()?.as_secs_f64())
+}
+
+/// When the summary of the run in `dir` (a point folder of a sweep or of a
+/// packed sweep) was written: the packed record's time, else the file's.
+pub fn summary_written(dir: &Path) -> Option<f64> {
+    let point = dir.file_name()?.to_string_lossy().into_owned();
+    let packed = dir.parent()?.parent()?;
+    finished_times(packed)
+        .get(&format!("points/{point}"))
+        .copied()
+        .or_else(|| modified(&dir.join("summary.json")))
+}
+
+/// The summary times an earlier pack recorded in `dest`.
+fn finished_times(dest: &Path) -> BTreeMap<String, f64> {
+    std::fs::read(dest.join("pack.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .and_then(|v| serde_json::from_value(v["finished_at"].clone()).ok())
+        .unwrap_or_default()
+}
+
+/// The dropped files an earlier pack recorded.
+fn read_record(dest: &Path) -> Vec<Dropped> {
+    let Ok(bytes) = std::fs::read(dest.join("pack.json")) else {
+        return Vec::new();
+    };
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(&bytes) else {
+        return Vec::new();
+    };
+    v["dropped"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|d| {
+            Some(Dropped {
+                point: d["point"].as_str()?.to_string(),
+                file: d["file"].as_str()?.to_string(),
+                compressed_bytes: d["compressed_bytes"].as_u64()?,
+            })
+        })
+        .collect()
+}
+
+/// A table path as written, or its `.gz` beside it.
+pub fn table_path(path: &Path) -> Option<PathBuf> {
+    if path.is_file() {
+        return Some(path.to_path_buf());
+    }
+    let mut gz = path.as_os_str().to_owned();
+    gz.push(".gz");
+    let gz = PathBuf::from(gz);
+    gz.is_file().then_some(gz)
+}
+
+/// The text of a table at `path`, or of its `.gz` beside it.
+pub fn read_table_text(path: &Path) -> Result<String> {
+    let found =
+        table_path(path).ok_or_else(|| anyhow::anyhow!("reading {}: not found", path.display()))?;
+    let bytes = std::fs::read(&found).with_context(|| format!("reading {}", found.display()))?;
+    if found.extension().is_some_and(|e| e == "gz") {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(&bytes[..]), &mut text)
+            .with_context(|| format!("decompressing {}", found.display()))?;
+        Ok(text)
+    } else {
+        String::from_utf8(bytes).with_context(|| format!("reading {}", found.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_compressed_table_reads_back_as_the_same_text() {
+        let dir = std::env::temp_dir().join(format!("edisks-pack-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let text: String = (0..5000)
+            .map(|i| format!("{i},{}\n", i as f64 * 0.1))
+            .collect();
+        std::fs::write(dir.join("t.csv.gz"), gzip(text.as_bytes()).unwrap()).unwrap();
+        assert_eq!(read_table_text(&dir.join("t.csv")).unwrap(), text);
+        std::fs::write(dir.join("u.csv"), "a\n1\n").unwrap();
+        assert_eq!(read_table_text(&dir.join("u.csv")).unwrap(), "a\n1\n");
+        assert!(read_table_text(&dir.join("v.csv")).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
