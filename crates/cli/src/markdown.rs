@@ -220,13 +220,7 @@ fn study(out: &mut String, data: &SweepData) {
     let stamps: Vec<(f64, f64)> = runs
         .iter()
         .filter_map(|r| {
-            let t = std::fs::metadata(r.dir.join("summary.json"))
-                .ok()?
-                .modified()
-                .ok()?
-                .duration_since(std::time::UNIX_EPOCH)
-                .ok()?
-                .as_secs_f64();
+            let t = crate::pack::summary_written(&r.dir)?;
             Some((t - r.scalars.get("wall_seconds")?.0, t))
         })
         .collect();
@@ -254,13 +248,14 @@ fn study(out: &mut String, data: &SweepData) {
     }
     let _ = writeln!(
         out,
-        "- Sweep: {} values of Λ from {:.1} to {:.1} (`{}` over {}), {} replica(s) each; {} points finished, {} not. Seeds: {}.",
+        "- Sweep: {} values of Λ from {:.1} to {:.1} (`{}` over {}), {} replica(s) each{}; {} points finished, {} not. Seeds: {}.",
         data.groups.len(),
         mn(&lams),
         mx(&lams),
         m.sweep.param,
         m.sweep.scene.display(),
         m.sweep.replicas,
+        more_replicas(&m.sweep),
         runs.len(),
         data.unfinished,
         m.seed_rule
@@ -591,6 +586,7 @@ pub fn report(
             }
         );
     }
+    o.push_str(&weight_readings(data));
     let _ = writeln!(
         o,
         "Ours (held shape): LFP {}; GTP {}.\n",
@@ -679,6 +675,7 @@ pub fn report(
         pm(at(data, 400.0, "vx_corr_half")),
         pm(at(data, 666.7, "vx_corr_half")),
     );
+    o.push_str(&correlation_readings(data));
     let _ = writeln!(
         o,
         "*Note*: near R = L_x/2 the errors of C/C(0) are 0.005 to 0.03 here, and a shallow minimum moves with the noise; where the classification is mixed near Λ_LG (phase table) the bracket of Λ_LG widens accordingly. The paper's runs are {:.1} times longer.\n",
@@ -881,6 +878,93 @@ pub fn report(
         );
     }
     o.push('\n');
+    o
+}
+
+/// ", 2 at Λ = 175.4, 181.8, ..." for the values an extra repeats more.
+fn more_replicas(s: &crate::sweep_spec::SweepSpec) -> String {
+    let mut out = String::new();
+    for e in &s.extra {
+        if let Some(r) = e.replicas.filter(|&r| r > s.replicas) {
+            let lambda = |v: f64| if s.param == "gravity.g" { 1.0 / v } else { v };
+            let lams: Vec<String> = e
+                .values
+                .iter()
+                .map(|&v| format!("{:.1}", lambda(v)))
+                .collect();
+            out.push_str(&format!(", {r} at Λ = {}", lams.join(", ")));
+        }
+    }
+    out
+}
+
+/// Fig. 10's two readings side by side at every Λ, when the study
+/// measured the relative one (empty otherwise).
+fn correlation_readings(data: &SweepData) -> String {
+    if !data
+        .groups
+        .iter()
+        .any(|g| g.get("vx_corr_rel_min").mean.is_finite())
+    {
+        return String::new();
+    }
+    let mut o = String::from(
+        "Two readings of v_x in C(R) = ⟨v_x(x + R) v_x(x)⟩ (Sec. III.D): the paper's formula on the raw velocities, and (ours) v_x less the mean v_x of its layer in each sample, which takes out a drift of the whole layer. The second makes the pair sum negative somewhere in every phase (the deviations of a layer sum to zero, so the pairs must cancel the self term: C ≈ −C(0)/n_layer on average), so it cannot give the paper's CP statement \"positive value for all R\"; the raw reading can, and is the one the phase rule uses. C/C(0) at H_Amax; R_min/(L_x/2) is where the minimum lies; replicas merged.\n\n\
+         | Λ | runs | raw: min C/C(0) | R_min/(L_x/2) | raw: C(L_x/2)/C(0) | relative: min | R_min/(L_x/2) | relative: C(L_x/2)/C(0) |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for g in &data.groups {
+        let r = |k: &str| g.get(k);
+        let _ = writeln!(
+            o,
+            "| {:.1} | {} | {} | {:.2} | {} | {} | {:.2} | {} |",
+            g.lambda,
+            g.runs.len(),
+            pm(r("vx_corr_min")),
+            r("vx_corr_argmin_over_half").mean,
+            pm(r("vx_corr_half")),
+            pm(r("vx_corr_rel_min")),
+            r("vx_corr_rel_argmin_over_half").mean,
+            pm(r("vx_corr_rel_half")),
+        );
+    }
+    o.push('\n');
+    o
+}
+
+/// Fig. 7's readings of p at every Λ: the held-shape maximum-likelihood
+/// fit, the flatness inversion (our reading of the paper's), the free fit.
+fn weight_readings(data: &SweepData) -> String {
+    if !data
+        .groups
+        .iter()
+        .any(|g| g.get("p_from_flatness").mean.is_finite())
+    {
+        return String::new();
+    }
+    let mut o = String::from(
+        "Three readings of p. The paper gives no fitting method; its round values, \"fitted by changing p\" and, for N_w = 400, \"we change β ... the other fitting parameters remain the same\" point to a fit of the tails with the shape held. (a) Ours, held-shape maximum likelihood: x0/σ_G = 1.7 and β = 0.85 held, σ_G and p fitted to the whole histogram at H_Amax, so the centre of the PDF rules it. (b) Our reading of the paper's: p at which the held law has the measured flatness f(H_fmax) (the root above the maximum of f(p); none where f is below the stretched law's own 7.71 or above the largest f(p)), i.e. the weight with which the held shape reproduces the fourth moment, the tails; its error is f's block error carried through. (c) All four free (maximum likelihood). Errors of (a) and (c) are the jackknife's over segments of the run where the study measured them (`fit.segments`), else the Fisher matrix's, which treats time-correlated counts as independent and is too small (Fig. 6).\n\n\
+         | Λ | runs | (a) held, ML | (b) held, from f(H_fmax) | f(H_fmax) | (c) free |\n|---|---|---|---|---|---|\n",
+    );
+    for g in &data.groups {
+        let _ = writeln!(
+            o,
+            "| {:.1} | {} | {} | {} | {} | {} |",
+            g.lambda,
+            g.runs.len(),
+            pm(g.get("fit_fixed_p")),
+            pm(g.get("p_from_flatness")),
+            pm(g.get("flatness_max")),
+            pm(g.get("fit_p")),
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nReading (b) against the paper: p(250) = {} (paper 0.25: {}), p(476.2) = {} (paper 0.49: {}).\n",
+        pm(at(data, 250.0, "p_from_flatness")),
+        verdict(at(data, 250.0, "p_from_flatness"), 0.25, 0.1),
+        pm(at(data, 476.2, "p_from_flatness")),
+        verdict(at(data, 476.2, "p_from_flatness"), 0.49, 0.1),
+    );
     o
 }
 

@@ -20,6 +20,12 @@ pub const LAMBDA_CL: f64 = 188.7;
 /// Lambda_LG, the LFP-GTP transition (Sec. III.D, IV.C).
 pub const LAMBDA_LG: f64 = 357.1;
 
+/// The shape the paper holds while it fits p (Sec. III.C, Fig. 7):
+/// x0/sigma_G = 1.7 and beta = 0.85, its values at Lambda = 250.
+pub const HELD_X0_OVER_SIGMA_G: f64 = 1.7;
+/// See [`HELD_X0_OVER_SIGMA_G`].
+pub const HELD_BETA: f64 = 0.85;
+
 /// Every reference number.
 pub const REFERENCES: &[Reference] = &[
     Reference {

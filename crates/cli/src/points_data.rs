@@ -11,8 +11,10 @@ use serde_json::Value;
 use crate::error::input;
 use crate::manifest::{Entry, Manifest};
 use crate::merge::{Merged, merge};
+use crate::paper;
 use crate::sweep_plan::same;
 use crate::table::Table;
+use edisks_observables::weight_for_flatness;
 
 /// One finished run.
 #[derive(Clone, Debug)]
@@ -230,31 +232,29 @@ pub fn flatten(s: &Value) -> BTreeMap<String, (f64, f64)> {
 /// Scalars read from a run's tables: C_vxvx at L_x/2 and its minimum
 /// (phase rule), the longest hole lifetime (Sec. IV.C).
 fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
-    if let Some(t) = Table::read_opt(&folder.join("vx_correlation.csv"))
-        && let (Some(r), Some(c), Some(ce), Some(cn)) = (
-            t.col("R"),
-            t.col("C"),
-            t.col("C_err"),
-            t.col("C_normalised"),
-        )
-        && let Some(c0) = c.first().copied().filter(|c0| *c0 > 0.0)
-        && reaches_half_width(&r, width)
-    {
-        let last = r.len() - 1;
-        out.insert("vx_corr_half".into(), (cn[last], ce[last] / c0));
-        // The minimum over 0 < R <= L_x/2: where, and how deep.
-        if let Some((i, _)) = cn
-            .iter()
-            .enumerate()
-            .skip(1)
-            .filter(|(_, v)| v.is_finite())
-            .min_by(|a, b| a.1.total_cmp(b.1))
-        {
-            out.insert("vx_corr_min".into(), (cn[i], ce[i] / c0));
-            out.insert(
-                "vx_corr_argmin_over_half".into(),
-                (r[i] / (width / 2.0), f64::NAN),
-            );
+    // C(R) of raw v_x (the paper's) and of v_x less the layer's mean (ours).
+    for (file, prefix) in [
+        ("vx_correlation.csv", "vx_corr"),
+        ("vx_correlation_relative.csv", "vx_corr_rel"),
+    ] {
+        if let Some(t) = Table::read_opt(&folder.join(file)) {
+            correlation_scalars(&t, width, prefix, out);
+        }
+    }
+    // p with the paper's shape held, from the measured f(H_fmax): the
+    // weight at which the held law has that flatness (our reading of
+    // "fitted by changing p"); its error from f's by the two-sided change.
+    if let Some(&(f, fe)) = out.get("flatness_max") {
+        let (x0, beta) = (paper::HELD_X0_OVER_SIGMA_G, paper::HELD_BETA);
+        if let Some(p) = weight_for_flatness(x0, beta, f) {
+            let up = weight_for_flatness(x0, beta, f + fe);
+            let dn = weight_for_flatness(x0, beta, f - fe);
+            let err = match (up, dn) {
+                (Some(u), Some(d)) => 0.5 * (u - d).abs(),
+                (Some(x), None) | (None, Some(x)) => (x - p).abs(),
+                (None, None) => f64::NAN,
+            };
+            out.insert("p_from_flatness".into(), (p, err));
         }
     }
     if let Some(t) = Table::read_opt(&folder.join("hole_lifetimes.csv"))
@@ -267,6 +267,45 @@ fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
             .map(|(l, _)| *l)
             .fold(f64::NAN, f64::max);
         out.insert("hole_lifetime_max".into(), (max, f64::NAN));
+    }
+}
+
+/// C(L_x/2)/C(0), the minimum over 0 < R <= L_x/2 and where it lies, as
+/// `<prefix>_half`, `<prefix>_min`, `<prefix>_argmin_over_half`.
+fn correlation_scalars(
+    t: &Table,
+    width: f64,
+    prefix: &str,
+    out: &mut BTreeMap<String, (f64, f64)>,
+) {
+    let (Some(r), Some(c), Some(ce), Some(cn)) = (
+        t.col("R"),
+        t.col("C"),
+        t.col("C_err"),
+        t.col("C_normalised"),
+    ) else {
+        return;
+    };
+    let Some(c0) = c.first().copied().filter(|c0| *c0 > 0.0) else {
+        return;
+    };
+    if !reaches_half_width(&r, width) {
+        return;
+    }
+    let last = r.len() - 1;
+    out.insert(format!("{prefix}_half"), (cn[last], ce[last] / c0));
+    if let Some((i, _)) = cn
+        .iter()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, v)| v.is_finite())
+        .min_by(|a, b| a.1.total_cmp(b.1))
+    {
+        out.insert(format!("{prefix}_min"), (cn[i], ce[i] / c0));
+        out.insert(
+            format!("{prefix}_argmin_over_half"),
+            (r[i] / (width / 2.0), f64::NAN),
+        );
     }
 }
 

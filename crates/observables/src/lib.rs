@@ -55,5 +55,5 @@ pub use spec::{
 pub use special::{gamma, incomplete_gamma, ln_gamma};
 pub use system::System;
 pub use table::{Estimate, Table};
-pub use two_component::{TwoComponent, flatness};
+pub use two_component::{TwoComponent, flatness, weight_for_flatness};
 pub use vx_pdf::{Bins, Histogram};

@@ -106,9 +106,72 @@ pub fn flatness(x0_over_sigma_g: f64, beta: f64, p: f64) -> f64 {
     (m4 * p + 3.0 * (1.0 - p)) / (m2 * p + (1.0 - p)).powi(2)
 }
 
+/// The weight `p` at which the two-component law of a held shape
+/// (`x0_over_sigma_g`, `beta`) has flatness `f`, on the branch above the
+/// maximum of f(p) (the paper's values, 0.25 at Lambda = 250 and 0.49 at
+/// 476.2, lie there): the larger root of
+/// `f (1 + c p)^2 = 3 + (m4 - 3) p`, `c = m2 - 1`. None where no p in
+/// [0, 1] gives `f` (f below the stretched law's own flatness, or above
+/// the largest f(p)). This is our reading of "fitted by changing p" (the
+/// paper gives no method): p is the weight with which the held shape
+/// reproduces the measured fourth moment, i.e. the tails.
+pub fn weight_for_flatness(x0_over_sigma_g: f64, beta: f64, f: f64) -> Option<f64> {
+    let g1 = gamma(1.0 / beta);
+    let m2 = gamma(3.0 / beta) / g1 * x0_over_sigma_g.powi(2);
+    let m4 = gamma(5.0 / beta) / g1 * x0_over_sigma_g.powi(4);
+    let c = m2 - 1.0;
+    let (qa, qb, qc) = (f * c * c, 2.0 * f * c - (m4 - 3.0), f - 3.0);
+    let disc = qb * qb - 4.0 * qa * qc;
+    if !(f.is_finite() && disc >= 0.0 && qa != 0.0) {
+        return None;
+    }
+    let p = (-qb + disc.sqrt()) / (2.0 * qa);
+    (0.0..=1.0).contains(&p).then_some(p)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn the_weight_for_a_flatness_inverts_the_flatness_above_its_maximum(
+            x0 in 0.8f64..3.0,
+            beta in 0.5f64..1.5,
+            p in 0.0f64..=1.0,
+        ) {
+            // f(p) rises from 3 to a maximum at p*, then falls: where f
+            // decreases at p the inverse is p itself; elsewhere it is a
+            // larger p with the same f, or none in [0, 1].
+            let f = flatness(x0, beta, p);
+            let back = weight_for_flatness(x0, beta, f);
+            if let Some(back) = back {
+                prop_assert!((flatness(x0, beta, back) - f).abs() <= 1e-9 * f);
+                prop_assert!(back >= p - 1e-7, "p {} back {}", p, back);
+            }
+            let h = 1e-6;
+            if p > h && p < 1.0 - h && flatness(x0, beta, p + h) < flatness(x0, beta, p - h) {
+                let back = back.expect("the falling branch is reached");
+                prop_assert!((back - p).abs() < 1e-7, "p {} back {}", p, back);
+            }
+        }
+    }
+
+    #[test]
+    fn the_paper_weights_come_back_from_their_flatness() {
+        // The paper's p = 0.25 (f ~ 19.0) and 0.49 lie above the maximum.
+        for p in [0.25, 0.49] {
+            let f = flatness(1.7, 0.85, p);
+            let back = weight_for_flatness(1.7, 0.85, f).unwrap();
+            assert!((back - p).abs() < 1e-12, "{p} -> {back}");
+        }
+        // Below the stretched law's own flatness (p = 1) and above the
+        // largest f(p): no weight.
+        let f1 = flatness(1.7, 0.85, 1.0);
+        assert!(weight_for_flatness(1.7, 0.85, f1 - 0.1).is_none());
+        assert!(weight_for_flatness(1.7, 0.85, 1e3).is_none());
+    }
 
     #[test]
     fn paper_flatness_value() {

@@ -214,6 +214,12 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
                     2,
                     column(data, "fit_p"),
                 ),
+                Series::new(
+                    "p, shape held, from f(H_fmax) (our reading of the paper's)",
+                    Kind::LinePoints,
+                    3,
+                    column(data, "p_from_flatness"),
+                ),
                 Series::xy(
                     "paper: 0.25 (250), 0.49 (476.2)",
                     Kind::Points,
