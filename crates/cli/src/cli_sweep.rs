@@ -135,6 +135,10 @@ pub struct PackArgs {
     /// every table (e.g. the figures' panels).
     #[arg(long, value_name = "LIST")]
     full_at: Option<String>,
+    /// A table kept at every point whatever its size (repeatable), e.g.
+    /// --keep holes_pattern.csv.
+    #[arg(long, value_name = "FILE")]
+    keep: Vec<String>,
 }
 
 /// Runs `edisks pack`: 0 done, 2 bad input.
@@ -147,6 +151,7 @@ pub fn pack(a: PackArgs) -> ExitCode {
     let opts = crate::pack::PackOptions {
         max_bytes: (a.max_mb * 1e6) as u64,
         full_at,
+        keep: a.keep,
     };
     finish(crate::pack::pack(&a.sweep, &a.dest, &opts))
 }

@@ -17,6 +17,7 @@ mod envelope;
 mod error;
 #[cfg(test)]
 mod fuzz_tests;
+mod lg_signals;
 mod locate;
 mod manifest;
 mod markdown;

@@ -363,6 +363,7 @@ fn phase_section(out: &mut String, data: &SweepData, ph: &Phases) {
         reference("cusp_cl").value,
         reference("cusp_lg").value
     );
+    out.push_str(&lg_signals_text(data, ph));
     if !ph.out_of_order.is_empty() {
         let _ = writeln!(
             out,
@@ -798,6 +799,8 @@ pub fn report(
         "*Reading*: the patterns are the paper's rule as it stands (a column of width d holding fewer than N_h disks is black). The mean count of a column is exactly N_h, so in a condensed bed count fluctuations alone put about 40 % of the columns below it, scattered as one- and two-column fragments; holes are therefore counted and tracked (holes per sample, fraction and lifetimes in the phase table) after dropping runs of hole columns narrower than `observables.holes.min_width` and then closing gaps narrower than it (set in the sweep file; docs/observables.md). At the largest Λ the bed is so dilute that most columns hold fewer than N_h disks and the holes merge into one: there the criterion no longer tells holes from the gas.\n\n",
     );
 
+    o.push_str(&hole_readings_text(data));
+
     // Size study.
     let _ = writeln!(o, "### Figs. 16 and 17: size dependence\n");
     o.push_str(&quote("f_250_400"));
@@ -965,6 +968,89 @@ fn weight_readings(data: &SweepData) -> String {
         pm(at(data, 476.2, "p_from_flatness")),
         verdict(at(data, 476.2, "p_from_flatness"), 0.49, 0.1),
     );
+    o
+}
+
+/// The list of Λ_LG signals and their combination (empty without any).
+fn lg_signals_text(data: &SweepData, ph: &Phases) -> String {
+    let sig = crate::lg_signals::signals(data, ph);
+    if sig.is_empty() {
+        return String::new();
+    }
+    let mut o = String::from(
+        "- Λ_LG from each signal (crates/cli/src/lg_signals.rs; a cusp's error is the spread of the break over fits of the points redrawn within their errors, a crossing's the larger of half its bracket and its shift under a 1σ move):\n",
+    );
+    for s in &sig {
+        let _ = writeln!(o, "  - {}: {}", s.name, num_err(s.estimate, s.error));
+    }
+    // Inverse-variance mean over the signals with an error, its error
+    // scaled by sqrt(chi^2/dof) where they disagree (the PDG's rule).
+    let w: Vec<(f64, f64)> = sig
+        .iter()
+        .filter(|s| s.error.is_finite() && s.error > 0.0)
+        .map(|s| (s.estimate, 1.0 / (s.error * s.error)))
+        .collect();
+    if w.len() >= 2 {
+        let sw: f64 = w.iter().map(|x| x.1).sum();
+        let mean = w.iter().map(|x| x.0 * x.1).sum::<f64>() / sw;
+        let chi2: f64 = w.iter().map(|x| (x.0 - mean).powi(2) * x.1).sum();
+        let dof = (w.len() - 1) as f64;
+        let scale = (chi2 / dof).sqrt().max(1.0);
+        let _ = writeln!(
+            o,
+            "  - Combined ({} signals with an error): Λ_LG = {} (χ²/dof = {:.2}{}); the paper: {}.",
+            w.len(),
+            num_err(mean, scale / sw.sqrt()),
+            chi2 / dof,
+            if scale > 1.0 {
+                ", error scaled by √(χ²/dof): the signals disagree beyond their errors"
+            } else {
+                ""
+            },
+            paper::LAMBDA_LG
+        );
+    }
+    o
+}
+
+/// The hole pattern read five ways (Sec. III.H) at every Λ with a stored
+/// pattern (empty without any).
+fn hole_readings_text(data: &SweepData) -> String {
+    use crate::points_data::HOLE_READINGS;
+    let rows: Vec<_> = data
+        .groups
+        .iter()
+        .filter(|g| g.get("holes_fraction_raw").mean.is_finite())
+        .collect();
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut o = String::from(
+        "Five readings of the stored pattern (its first 10,240 τ, the paper's T; crates/cli/src/points_data.rs): **raw**, the paper's rule as written (a column with fewer than N_h disks is a hole column, a run of them a hole, tracked by overlap with the largest piece carrying on); **w9**, the study's in-run reading (runs narrower than 9 columns dropped, then gaps narrower than 9 closed; ours); **t20s** and **t48s**, counts averaged over 20 or 48 τ before the threshold and a hole ends when it splits (ours, for the paper's \"clusters divide the region of the fluidized hole ... the lifetime of the hole becomes shorter\"); **w3t20s**, t20s with runs narrower than 3 columns dropped (ours). Fraction of hole columns, then the longest completed lifetime (τ).\n\n| Λ | runs |",
+    );
+    for (t, ..) in HOLE_READINGS {
+        let _ = write!(o, " fraction {t} |");
+    }
+    for (t, ..) in HOLE_READINGS {
+        let _ = write!(o, " longest {t} |");
+    }
+    o.push_str("\n|---|---|");
+    for _ in 0..2 * HOLE_READINGS.len() {
+        o.push_str("---|");
+    }
+    o.push('\n');
+    for g in rows {
+        let _ = write!(o, "| {:.1} | {} |", g.lambda, g.runs.len());
+        for (t, ..) in HOLE_READINGS {
+            let _ = write!(o, " {} |", pm(g.get(&format!("holes_fraction_{t}"))));
+        }
+        for (t, ..) in HOLE_READINGS {
+            let m = g.get(&format!("hole_lifetime_max_{t}"));
+            let _ = write!(o, " {:.0} |", m.mean);
+        }
+        o.push('\n');
+    }
+    o.push_str("\nThe paper: the hole fraction is about 1/2 at Λ_LG, and in GTP the longest lifetime drops sharply (Sec. IV.C). Replicas are merged as elsewhere (a longest lifetime as their mean).\n\n");
     o
 }
 

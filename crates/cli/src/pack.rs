@@ -9,8 +9,8 @@
 //! run's, unchanged). A table still larger than the limit once compressed
 //! (the surface pattern and its spectrum, 5120 samples of 200 columns) is
 //! kept only at the values given by `--full-at` (the paper's figure
-//! panels) and listed in DEST/pack.json elsewhere: the summary keeps its
-//! scalars. Never copied: checkpoints, state files and snapshots
+//! panels) or when named by `--keep`, and listed in DEST/pack.json
+//! elsewhere: the summary keeps its scalars. Never copied: checkpoints, state files and snapshots
 //! (`final.xyz`), which a report does not read. Points not finished are
 //! left out; packing again adds the points finished since, and a point
 //! already packed is left as it is.
@@ -39,6 +39,9 @@ pub struct PackOptions {
     /// Parameter values (as in the sweep: g for gravity.g) whose points
     /// keep every table.
     pub full_at: Vec<f64>,
+    /// Tables kept at every point whatever their size (e.g. the hole
+    /// pattern, which the report reads again at every Λ).
+    pub keep: Vec<String>,
 }
 
 /// DEST/pack.json: what was left out, by point, and when each point's
@@ -98,7 +101,7 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
                 continue;
             }
             let gz = gzip(&bytes)?;
-            if gz.len() as u64 > opts.max_bytes && !full {
+            if gz.len() as u64 > opts.max_bytes && !full && !opts.keep.contains(&file) {
                 record.dropped.push(Dropped {
                     point: e.dir.clone(),
                     file,

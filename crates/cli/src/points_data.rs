@@ -14,6 +14,7 @@ use crate::merge::{Merged, merge};
 use crate::paper;
 use crate::sweep_plan::same;
 use crate::table::Table;
+use edisks_observables::holes::{Holes, HolesSpec};
 use edisks_observables::weight_for_flatness;
 
 /// One finished run.
@@ -267,6 +268,72 @@ fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
             .map(|(l, _)| *l)
             .fold(f64::NAN, f64::max);
         out.insert("hole_lifetime_max".into(), (max, f64::NAN));
+    }
+    if let Some(t) = Table::read_opt(&folder.join("holes_pattern.csv"))
+        && let Some(&(threshold, _)) = out.get("holes_threshold")
+    {
+        hole_readings(&t, width, threshold, out);
+    }
+}
+
+/// The readings of the hole pattern the report compares (Sec. III.H), each
+/// as (tag, min_width in columns, time window in τ, a split ends the hole):
+/// the paper's rule as written; the study's in-run cleaning (9 columns);
+/// ours, counts averaged over 20 or 48 τ with a split ending the hole
+/// (the paper: clusters dividing a hole shorten its life), and the same
+/// over 20 τ with runs narrower than 3 columns dropped.
+pub const HOLE_READINGS: [(&str, usize, f64, bool); 5] = [
+    ("raw", 1, 0.0, false),
+    ("w9", 9, 0.0, false),
+    ("t20s", 1, 20.0, true),
+    ("t48s", 1, 48.0, true),
+    ("w3t20s", 3, 20.0, true),
+];
+
+/// Each of [`HOLE_READINGS`] on a stored pattern (`time, x, count` rows,
+/// the columns of one time together): `holes_fraction_<tag>`,
+/// `holes_count_<tag>`, `hole_lifetime_mean_<tag>`, `hole_lifetime_max_<tag>`
+/// (completed holes only), over the pattern's span.
+fn hole_readings(t: &Table, width: f64, threshold: f64, out: &mut BTreeMap<String, (f64, f64)>) {
+    let (Some(time), Some(count)) = (t.col("time"), t.col("count")) else {
+        return;
+    };
+    let n_x = time.iter().take_while(|&&x| x == time[0]).count();
+    if n_x == 0 || time.len() % n_x != 0 || time.len() < 2 * n_x {
+        return;
+    }
+    let samples = time.len() / n_x;
+    let dt = (time[(samples - 1) * n_x] - time[0]) / (samples - 1) as f64;
+    let counts: Vec<u32> = count.iter().map(|&c| c.max(0.0) as u32).collect();
+    for (tag, min_width, window, split_ends) in HOLE_READINGS {
+        let spec = HolesSpec {
+            min_width,
+            window: ((window / dt).round() as usize).max(1),
+            split_ends,
+            ..HolesSpec::default()
+        };
+        let mut h = Holes::of_columns(&spec, n_x, width, threshold);
+        for k in 0..samples {
+            h.observe(time[k * n_x], &counts[k * n_x..(k + 1) * n_x]);
+        }
+        let mut e = BTreeMap::new();
+        h.estimates_into(&mut e);
+        let pair = |k: &str| {
+            e.get(k)
+                .map_or((f64::NAN, f64::NAN), |x| (x.value, x.error))
+        };
+        out.insert(format!("holes_fraction_{tag}"), pair("holes_fraction_mean"));
+        out.insert(format!("holes_count_{tag}"), pair("holes_count_mean"));
+        out.insert(
+            format!("hole_lifetime_mean_{tag}"),
+            pair("hole_lifetime_mean"),
+        );
+        let max = h
+            .lifetime_histogram()
+            .keys()
+            .next_back()
+            .map_or(f64::NAN, |&k| k as f64 * dt);
+        out.insert(format!("hole_lifetime_max_{tag}"), (max, f64::NAN));
     }
 }
 

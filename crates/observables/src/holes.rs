@@ -20,6 +20,15 @@
 //! samples count as one. Holes present in the first sample (birth unknown)
 //! and holes alive at the end (death unknown) are censored: they are not in
 //! the lifetime distribution.
+//!
+//! Two options read the pattern otherwise (ours, for the paper's words that
+//! clusters crossing a hole shorten its life, Sec. III.H): `window` = w
+//! compares the mean count of the last w used samples with the threshold
+//! (a coarse-graining in time that ignores a column refilled for a moment),
+//! and `split_ends` ends a hole that splits into several (every piece is
+//! born) instead of letting its largest piece carry it on. [`Holes::observe`]
+//! takes one sample's column counts, so a stored pattern can be read again
+//! with other options after the run.
 
 use std::collections::BTreeMap;
 
@@ -49,6 +58,12 @@ pub struct HolesSpec {
     /// counted and tracked. Default 1: every run is a hole (the
     /// paper's rule). The stored pattern is always the raw counts.
     pub min_width: usize,
+    /// Counts are averaged over the last `window` used samples before the
+    /// threshold (default 1: each sample alone, the paper's rule).
+    pub window: usize,
+    /// A hole that splits into several ends there and each piece is born
+    /// (default false: the largest piece carries it on).
+    pub split_ends: bool,
 }
 
 impl Default for HolesSpec {
@@ -59,6 +74,8 @@ impl Default for HolesSpec {
             stride: 1,
             max_samples: 4096,
             min_width: 1,
+            window: 1,
+            split_ends: false,
         }
     }
 }
@@ -83,6 +100,9 @@ impl HolesSpec {
         }
         if self.min_width == 0 {
             return Err(out_of_range(key("min_width"), 0, ">= 1"));
+        }
+        if self.window == 0 || self.window > 100_000 {
+            return Err(out_of_range(key("window"), self.window, "1 to 100000"));
         }
         Ok(())
     }
@@ -114,6 +134,14 @@ pub struct Holes {
     max_samples: usize,
     #[serde(default = "one")]
     min_width: usize,
+    #[serde(default = "one")]
+    window: usize,
+    #[serde(default)]
+    split_ends: bool,
+    /// The raw counts of the last `window - 1` used samples, oldest first
+    /// (empty with a window of 1).
+    #[serde(default)]
+    recent: Vec<Vec<u32>>,
     /// Samples offered so far (for the stride).
     seen: u64,
     /// Samples used.
@@ -156,13 +184,24 @@ impl Holes {
         let n_x = spec
             .columns
             .unwrap_or_else(|| ((info.width / info.diameter).round() as usize).max(1));
+        let threshold = spec.threshold.unwrap_or(info.n as f64 / n_x as f64);
+        Holes::of_columns(spec, n_x, info.width, threshold)
+    }
+
+    /// A holes accumulator over `n_x` columns of a box `width` wide with
+    /// the count `threshold` (the spec's columns and threshold ignored),
+    /// e.g. to read a stored pattern with [`Self::observe`].
+    pub fn of_columns(spec: &HolesSpec, n_x: usize, width: f64, threshold: f64) -> Self {
         Holes {
             n_x,
-            width: info.width,
-            threshold: spec.threshold.unwrap_or(info.n as f64 / n_x as f64),
+            width,
+            threshold,
             stride: spec.stride.max(1),
             max_samples: spec.max_samples,
             min_width: spec.min_width.max(1),
+            window: spec.window.max(1),
+            split_ends: spec.split_ends,
+            recent: Vec::new(),
             seen: 0,
             used: 0,
             first_time: 0.0,
@@ -264,18 +303,54 @@ impl Accumulator for Holes {
             return;
         }
         let n_x = self.n_x;
-        let mut s = std::mem::take(&mut self.scratch);
-        s.counts.clear();
-        s.counts.resize(n_x, 0);
+        let mut counts = std::mem::take(&mut self.scratch.counts);
+        counts.clear();
+        counts.resize(n_x, 0);
         let cw = self.width / n_x as f64;
         for p in snapshot.positions {
             let i = ((p.x / cw).floor() as i64).rem_euclid(n_x as i64) as usize;
-            s.counts[i] += 1;
+            counts[i] += 1;
         }
+        self.observe(snapshot.time, &counts);
+        self.scratch.counts = counts;
+    }
+
+    fn estimates(&self, out: &mut BTreeMap<String, Estimate>) {
+        self.estimates_into(out);
+    }
+
+    fn tables(&self, out: &mut Vec<Table>) {
+        self.tables_into(out);
+    }
+}
+
+impl Holes {
+    /// One used sample: the disks in each of the `n_x` columns at `time`.
+    /// Called by the accumulator after counting, or directly with the
+    /// counts of a stored pattern (the stride is not applied here).
+    pub fn observe(&mut self, time: f64, counts: &[u32]) {
+        let n_x = self.n_x;
+        assert_eq!(counts.len(), n_x, "one count per column");
+        let mut s = std::mem::take(&mut self.scratch);
         let threshold = self.threshold;
         s.mask.clear();
-        s.mask
-            .extend(s.counts.iter().map(|&c| f64::from(c) < threshold));
+        if self.window > 1 {
+            // The mean of this and the last window - 1 samples (fewer at
+            // the start), against the threshold.
+            let k = (self.recent.len() + 1) as f64;
+            s.mask.extend((0..n_x).map(|i| {
+                let sum: u64 =
+                    self.recent.iter().map(|r| u64::from(r[i])).sum::<u64>() + u64::from(counts[i]);
+                (sum as f64) < threshold * k
+            }));
+            self.recent.push(counts.to_vec());
+            if self.recent.len() == self.window {
+                self.recent.remove(0);
+            }
+        } else {
+            s.mask
+                .extend(counts.iter().map(|&c| f64::from(c) < threshold));
+        }
         if self.min_width > 1 {
             clean_mask(&mut s.mask, self.min_width, &mut s.gaps);
         }
@@ -310,6 +385,17 @@ impl Accumulator for Holes {
                     }
                 }
             }
+        }
+        if self.split_ends {
+            // A previous hole overlapping several current ones split: it
+            // continues into none of them.
+            let pieces = |p: usize, pairs: &[(usize, usize, usize)]| {
+                pairs.iter().filter(|q| q.0 == p).count()
+            };
+            let split: Vec<bool> = (0..self.live.len())
+                .map(|p| pieces(p, &s.pairs) > 1)
+                .collect();
+            s.pairs.retain(|q| !split[q.0]);
         }
         let live = &self.live;
         s.pairs.sort_by(|a, b| {
@@ -352,14 +438,14 @@ impl Accumulator for Holes {
         std::mem::swap(&mut self.labels, &mut s.labels);
 
         if index == 0 {
-            self.first_time = snapshot.time;
+            self.first_time = time;
         }
-        self.last_time = snapshot.time;
+        self.last_time = time;
         self.holes.push(s.runs.len() as f64);
         self.fraction.push(hole_columns as f64 / n_x as f64);
         if self.times.len() < self.max_samples {
-            self.times.push(snapshot.time);
-            self.counts.extend_from_slice(&s.counts);
+            self.times.push(time);
+            self.counts.extend_from_slice(counts);
         }
         self.scratch = s;
     }
@@ -369,7 +455,7 @@ impl Accumulator for Holes {
     /// over completed, uncensored holes with the error `sd / sqrt(count)`
     /// (holes taken as independent); `hole_lifetimes_recorded` (their
     /// number); `holes_threshold`.
-    fn estimates(&self, out: &mut BTreeMap<String, Estimate>) {
+    pub fn estimates_into(&self, out: &mut BTreeMap<String, Estimate>) {
         out.insert("holes_count_mean".into(), self.holes.estimate());
         out.insert("holes_fraction_mean".into(), self.fraction.estimate());
         let dt = self.spacing();
@@ -403,7 +489,7 @@ impl Accumulator for Holes {
     /// `holes_pattern.csv` (long format: `time, x, count, hole`) and
     /// `hole_lifetimes.csv` (`lifetime, samples, count, probability,
     /// survival`; survival = fraction of holes living at least that long).
-    fn tables(&self, out: &mut Vec<Table>) {
+    pub fn tables_into(&self, out: &mut Vec<Table>) {
         let cw = self.width / self.n_x as f64;
         let mut rows = Vec::with_capacity(self.counts.len());
         for (n, &t) in self.times.iter().enumerate() {
@@ -482,5 +568,62 @@ mod tests {
             clean_mask(&mut m, 3, &mut scratch);
             assert_eq!(m, parse(t));
         }
+    }
+
+    /// 100 samples of 30 columns (background 9 disks, threshold 5): hole A
+    /// (columns 5-10, 1 disk) over samples 10-39 but refilled at sample 25
+    /// alone; hole B (columns 15-24) over 50-79, split from 65 on by the
+    /// refilled columns 19-20.
+    fn two_holes(t: usize) -> Vec<u32> {
+        let mut c = vec![9u32; 30];
+        if (10..40).contains(&t) && t != 25 {
+            c[5..11].fill(1);
+        }
+        if (50..80).contains(&t) {
+            c[15..25].fill(1);
+            if t >= 65 {
+                c[19..21].fill(9);
+            }
+        }
+        c
+    }
+
+    fn read(window: usize, split_ends: bool) -> (BTreeMap<u64, u64>, f64) {
+        let spec = HolesSpec {
+            window,
+            split_ends,
+            ..HolesSpec::default()
+        };
+        let mut h = Holes::of_columns(&spec, 30, 30.0, 5.0);
+        for t in 0..100 {
+            h.observe(t as f64, &two_holes(t));
+        }
+        let mut e = BTreeMap::new();
+        h.estimates_into(&mut e);
+        (
+            h.lifetime_histogram().clone(),
+            e["holes_fraction_mean"].value,
+        )
+    }
+
+    #[test]
+    fn a_window_heals_a_refilled_moment_and_split_ends_end_the_split_hole() {
+        let m = |v: &[(u64, u64)]| v.iter().copied().collect::<BTreeMap<u64, u64>>();
+        // The paper's rule: A dies at the refill and is born again (15 and
+        // 14 samples); B lives 30 with its largest (here: lower) piece, the
+        // other piece 15.
+        let (l, f) = read(1, false);
+        assert_eq!(l, m(&[(14, 1), (15, 2), (30, 1)]));
+        assert!((f - 444.0 / 3000.0).abs() < 1e-12, "{f}");
+        // Counts averaged over 3 samples: A lives its 30 samples (born and
+        // dying a sample late); B as before.
+        let (l, f) = read(3, false);
+        assert_eq!(l, m(&[(15, 1), (30, 2)]));
+        assert!((f - 450.0 / 3000.0).abs() < 1e-12, "{f}");
+        // And a split ends B: 15 samples, then two pieces of 15.
+        let (l, _) = read(3, true);
+        assert_eq!(l, m(&[(15, 3), (30, 1)]));
+        let (l, _) = read(1, true);
+        assert_eq!(l, m(&[(14, 1), (15, 4)]));
     }
 }

@@ -1,0 +1,182 @@
+//! Λ_LG, the LFP-GTP transition, from several signals (Sec. III.B, III.D,
+//! III.H, IV.C): the C(R) rule of the phase classification, the second
+//! cusp of A_max(Λ) and of μ(Λ), the second break of the log collision
+//! rate (its two exponents, Fig. 3), and the Λ at which the hole fraction
+//! reaches 1/2 ("about half of the system ... at Λ_LG", Sec. IV.C) in each
+//! reading of the hole pattern. Each comes with an uncertainty: a cusp's is
+//! the spread of the break over fits of the points redrawn within their
+//! errors (a parametric bootstrap with a fixed seed, so the report is
+//! reproducible); a crossing's is the shift of the crossing when the
+//! signal moves by 1σ, at least half the bracketing interval.
+
+use crate::phases::{Phases, Transition, cusps};
+use crate::points_data::SweepData;
+use crate::sweep_plan::splitmix64;
+
+/// One signal's estimate of Λ_LG.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Signal {
+    /// What it is, for the report.
+    pub name: String,
+    /// Λ_LG and its uncertainty (1σ, or half the bracket).
+    pub estimate: f64,
+    /// See `estimate`.
+    pub error: f64,
+}
+
+/// Redraws of the points for a cusp's uncertainty.
+const DRAWS: usize = 400;
+
+/// Every signal the sweep has data for.
+pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
+    let mut out = Vec::new();
+    if let Some(Transition {
+        estimate, error, ..
+    }) = ph.lg
+    {
+        out.push(Signal {
+            name: "C(R) rule (phase classification)".into(),
+            estimate,
+            error,
+        });
+    }
+    let series = |key: &str, log: bool| -> Vec<(f64, f64, f64)> {
+        data.groups
+            .iter()
+            .map(|g| {
+                let m = g.get(key);
+                if log {
+                    (g.lambda, m.mean.ln(), m.error / m.mean)
+                } else {
+                    (g.lambda, m.mean, m.error)
+                }
+            })
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect()
+    };
+    for (key, log, name) in [
+        ("a_max", false, "second cusp of A_max(Λ)"),
+        ("mu", false, "second cusp of μ(Λ)"),
+        ("collision_rate", true, "second break of ln(collision rate)"),
+    ] {
+        if let Some((estimate, error)) = second_break(&series(key, log)) {
+            out.push(Signal {
+                name: name.into(),
+                estimate,
+                error,
+            });
+        }
+    }
+    for (tag, _, _, _) in crate::points_data::HOLE_READINGS {
+        if let Some((estimate, error)) =
+            crossing(&series(&format!("holes_fraction_{tag}"), false), 0.5)
+        {
+            out.push(Signal {
+                name: format!("hole fraction reaches 1/2 ({tag} reading)"),
+                estimate,
+                error,
+            });
+        }
+    }
+    out
+}
+
+/// The second break of the best three-segment fit of `p` (x, y, σ_y) and
+/// the spread of that break over fits of the points redrawn as y + σ_y z.
+pub fn second_break(p: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
+    let xy: Vec<(f64, f64)> = p.iter().map(|q| (q.0, q.1)).collect();
+    let (_, best) = cusps(&xy)?;
+    let mut state = 0x5eed_u64;
+    let mut normal = || {
+        // Box-Muller on two splitmix64 uniforms in (0, 1].
+        state = splitmix64(state);
+        let u = ((state >> 11) as f64 + 1.0) / (1u64 << 53) as f64;
+        state = splitmix64(state);
+        let v = (state >> 11) as f64 / (1u64 << 53) as f64;
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    };
+    let mut breaks = Vec::with_capacity(DRAWS);
+    for _ in 0..DRAWS {
+        let drawn: Vec<(f64, f64)> = p
+            .iter()
+            .map(|q| {
+                (
+                    q.0,
+                    q.1 + if q.2.is_finite() { q.2 * normal() } else { 0.0 },
+                )
+            })
+            .collect();
+        if let Some((_, b)) = cusps(&drawn) {
+            breaks.push(b);
+        }
+    }
+    let n = breaks.len() as f64;
+    let mean = breaks.iter().sum::<f64>() / n;
+    let sd = (breaks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    Some((best, sd))
+}
+
+/// Where `p` (x, y, σ_y, in x order) first crosses `level` upward,
+/// interpolated linearly, with the larger of half the bracket and the
+/// shift of the crossing when y moves by ±σ_y.
+pub fn crossing(p: &[(f64, f64, f64)], level: f64) -> Option<(f64, f64)> {
+    let at = |shift: f64| -> Option<(f64, usize)> {
+        let y = |q: &(f64, f64, f64)| q.1 + shift * if q.2.is_finite() { q.2 } else { 0.0 };
+        let k = p
+            .windows(2)
+            .position(|w| y(&w[0]) < level && y(&w[1]) >= level)?;
+        let (a, b) = (&p[k], &p[k + 1]);
+        let t = (level - y(a)) / (y(b) - y(a));
+        Some((a.0 + t * (b.0 - a.0), k))
+    };
+    let (x, k) = at(0.0)?;
+    let half = 0.5 * (p[k + 1].0 - p[k].0);
+    let shifts = [at(1.0), at(-1.0)]
+        .iter()
+        .flatten()
+        .map(|(s, _)| (s - x).abs())
+        .fold(0.0, f64::max);
+    Some((x, half.max(shifts)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_crossing_interpolates_and_its_error_covers_the_bracket_and_the_errors() {
+        let p = [(100.0, 0.2, 0.01), (200.0, 0.4, 0.01), (300.0, 0.6, 0.01)];
+        let (x, e) = crossing(&p, 0.5).unwrap();
+        assert!((x - 250.0).abs() < 1e-9);
+        assert_eq!(e, 50.0, "half the bracket beats a 1σ shift of 5");
+        // A 1σ move of 0.15 shifts the crossing by 75, beyond the bracket.
+        let wide = [(100.0, 0.2, 0.15), (200.0, 0.4, 0.15), (300.0, 0.6, 0.15)];
+        let (_, e) = crossing(&wide, 0.5).unwrap();
+        assert!((e - 75.0).abs() < 1e-9, "{e}");
+        assert!(crossing(&p, 0.9).is_none());
+    }
+
+    #[test]
+    fn a_break_is_found_and_its_spread_grows_with_the_noise() {
+        // Slopes 1, -2, 1 with breaks at 4 and 8.
+        let line = |i: usize, s: f64| {
+            let x = i as f64;
+            let y = if i <= 4 {
+                x
+            } else if i <= 8 {
+                4.0 - 2.0 * (x - 4.0)
+            } else {
+                -4.0 + (x - 8.0)
+            };
+            (x, y, s)
+        };
+        let exact: Vec<_> = (0..13).map(|i| line(i, 0.0)).collect();
+        assert_eq!(second_break(&exact), Some((8.0, 0.0)));
+        let small: Vec<_> = (0..13).map(|i| line(i, 0.05)).collect();
+        let big: Vec<_> = (0..13).map(|i| line(i, 1.5)).collect();
+        let (b, es) = second_break(&small).unwrap();
+        let (_, eb) = second_break(&big).unwrap();
+        assert_eq!(b, 8.0);
+        assert!(es < 0.5 && eb > es, "spread {es} then {eb}");
+    }
+}
