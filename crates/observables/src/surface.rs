@@ -68,7 +68,8 @@ pub struct SurfaceSpec {
     pub reference: SurfaceReference,
     /// `A_ref` for `reference = "fixed"`.
     pub reference_fraction: f64,
-    /// `theta = ratio * A_ref` (the paper's reading: one half).
+    /// `theta = ratio * A_ref`. Default one half: our reading (the paper
+    /// does not define h; DESIGN.md sec. 2).
     pub ratio: f64,
     /// Cells are averaged over this many neighbouring columns (odd, >= 1;
     /// 1: no averaging) before the threshold is applied.

@@ -310,6 +310,25 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
             ],
         );
         p1.legend_left = true;
+        let mut pk = xy(
+            "S(k, ω) peak wavenumber (CP)",
+            "k_max (1/d)",
+            vec![
+                Series::new(
+                    "k_max (ours)",
+                    Kind::LinePoints,
+                    0,
+                    column(data, "sk_omega_peak_k"),
+                ),
+                Series::xy(
+                    "paper k ≈ 2π/(L_x/2) at 188.6",
+                    Kind::Points,
+                    1,
+                    &[(188.6, 4.0 * std::f64::consts::PI / data.width())],
+                ),
+            ],
+        );
+        pk.legend_left = true;
         let p2 = xy(
             "surface roughness (CP)",
             "rms of h − <h>_x (d)",
@@ -320,7 +339,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
                 column(data, "surface_height_rms"),
             )],
         );
-        out.push(figure("fig14b-surface-peak", vec![p1, p2], 2));
+        out.push(figure("fig14b-surface-peak", vec![p1, pk, p2], 3));
     }
     // One Lambda axis for every figure over the whole sweep (Fig. 9 and the
     // CP companion keep their own).

@@ -34,6 +34,8 @@ pub struct HeatPanel {
     pub range: (f64, f64),
     /// Two levels, black at or above the middle of `range` (holes).
     pub binary: bool,
+    /// A colour bar at the right, labelled so (empty: none).
+    pub bar_label: String,
 }
 
 const LEVELS: usize = 16;
@@ -59,8 +61,49 @@ impl HeatPanel {
         }
     }
 
-    /// Draws the panel.
+    /// Draws the panel, with its colour bar when it has one.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        if self.binary || self.bar_label.is_empty() {
+            return self.draw_field(area);
+        }
+        let (w, _) = area.dim_in_pixel();
+        let (field, bar) = area.split_horizontally(w.saturating_sub(150));
+        self.draw_field(&field)?;
+        self.draw_bar(&bar)
+    }
+
+    /// The colour levels against the values they stand for.
+    fn draw_bar<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let (a, b) = self.range;
+        let top = if b > a { b } else { a + 1.0 };
+        let mut ch = ChartBuilder::on(area);
+        ch.margin(18)
+            .margin_top(if self.title.is_empty() { 18 } else { 58 })
+            .margin_right(10)
+            .x_label_area_size(68)
+            .y_label_area_size(80);
+        let mut c = ch.build_cartesian_2d(0.0..1.0, a..top).map_err(pe)?;
+        let f = |v: &f64| tick(*v);
+        c.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(self.bar_label.as_str())
+            .axis_desc_style((style::FONT, style::LABEL))
+            .label_style((style::FONT, style::TICK))
+            .y_label_formatter(&f)
+            .y_labels(6)
+            .draw()
+            .map_err(pe)?;
+        let dv = (top - a) / LEVELS as f64;
+        c.draw_series((0..LEVELS).map(|l| {
+            let lo = a + l as f64 * dv;
+            Rectangle::new([(0.0, lo), (1.0, lo + dv)], self.color(l).filled())
+        }))
+        .map_err(pe)?;
+        Ok(())
+    }
+
+    fn draw_field<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
         let mut b = ChartBuilder::on(area);
         b.margin(18)
             .margin_right(30)

@@ -47,17 +47,33 @@ pub fn run_figures(data: &SweepData) -> Vec<Figure> {
 }
 
 /// (v, pdf) of a PDF table with pdf > 0.
-fn pdf_points(t: &Table) -> Vec<(f64, f64, f64)> {
-    let (Some(v), Some(p)) = (t.col("v"), t.col("pdf")) else {
-        return Vec::new();
-    };
-    let e = t.col("pdf_err").unwrap_or_else(|| vec![f64::NAN; v.len()]);
-    v.iter()
-        .zip(&p)
-        .zip(&e)
-        .filter(|((_, p), _)| **p > 0.0)
-        .map(|((v, p), e)| (*v, *p, *e))
-        .collect()
+/// The Gaussian of a PDF's centre: ln p = a - v^2 / (2 s2) fitted by least
+/// squares (in v^2, through the bins with ln p within 1 of its peak, i.e.
+/// |v| within about 1.4 sigma of a Gaussian centre); (a, s2). Drawn beside
+/// the PDF it shows whether the centre is Gaussian (the paper's Fig. 4
+/// inset) and where the tails leave it.
+fn gaussian_centre(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let peak = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+    if peak <= 0.0 {
+        return None;
+    }
+    let near: Vec<(f64, f64)> = pts
+        .iter()
+        .filter(|p| p.1 > 0.0 && p.1.ln() > peak.ln() - 1.0)
+        .map(|p| (p.0 * p.0, p.1.ln()))
+        .collect();
+    if near.len() < 3 {
+        return None;
+    }
+    let n = near.len() as f64;
+    let (mx, my) = (
+        near.iter().map(|q| q.0).sum::<f64>() / n,
+        near.iter().map(|q| q.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = near.iter().map(|q| (q.0 - mx).powi(2)).sum();
+    let sxy: f64 = near.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
+    let slope = sxy / sxx;
+    (slope < 0.0).then(|| (my - slope * mx, -0.5 / slope))
 }
 
 fn fig04(data: &SweepData) -> Option<Figure> {
@@ -66,8 +82,26 @@ fn fig04(data: &SweepData) -> Option<Figure> {
         let Some(t) = data.at_lambda(l).and_then(|g| table(g, "vx_pdf_hamax.csv")) else {
             continue;
         };
-        let pts: Vec<(f64, f64)> = pdf_points(&t).iter().map(|p| (p.0, p.1)).collect();
+        // Every bin, empty ones as 0: the log axis breaks the line there
+        // instead of bridging the single counts of the far tails.
+        let (Some(v), Some(p)) = (t.col("v"), t.col("pdf")) else {
+            continue;
+        };
+        let pts: Vec<(f64, f64)> = v.into_iter().zip(p).collect();
         s.push(Series::xy(lam(l), Kind::Line, i, &pts));
+        if let Some((a, s2)) = gaussian_centre(&pts) {
+            let g: Vec<(f64, f64)> = pts
+                .iter()
+                .map(|&(v, _)| (v, (a - v * v / (2.0 * s2)).exp()))
+                .filter(|&(_, y)| y > 1e-6)
+                .collect();
+            s.push(Series::xy(
+                format!("Gaussian of the centre at {}, σ = {:.3}", lam(l), s2.sqrt()),
+                Kind::Reference,
+                i,
+                &g,
+            ));
+        }
     }
     if s.is_empty() {
         return None;
@@ -188,8 +222,20 @@ fn fig10(data: &SweepData) -> Option<Figure> {
         let (Some(r), Some(c)) = (t.col("R"), t.col("C_normalised")) else {
             continue;
         };
+        // Errors of C/C(0) (C(0)'s own error is far smaller), drawn at
+        // every 8th R so that six curves stay readable.
+        let c0 = t
+            .col("C")
+            .and_then(|c| c.first().copied())
+            .unwrap_or(f64::NAN);
+        let err = t.col("C_err").unwrap_or_else(|| vec![f64::NAN; r.len()]);
+        let bars: Vec<(f64, f64, f64)> = (1..r.len())
+            .step_by(8)
+            .map(|k| (r[k], c[k], err[k] / c0))
+            .collect();
         let pts: Vec<(f64, f64)> = r.into_iter().zip(c).skip(1).collect();
         s.push(Series::xy(lam(l), Kind::Line, i, &pts));
+        s.push(Series::new("", Kind::Points, i, bars));
     }
     if s.is_empty() {
         return None;
@@ -357,10 +403,8 @@ fn fig14(data: &SweepData) -> Option<Figure> {
         }
         let (a, b) = (vs[vs.len() / 50], vs[vs.len() - 1 - vs.len() / 50]);
         p.range = (a, b);
-        p.title = format!(
-            "Fig. 14: {}, h: {a:.1} d (dark) to {b:.1} d (bright)",
-            lam(l)
-        );
+        p.title = format!("Fig. 14: {}", lam(l));
+        p.bar_label = "h (d)".into();
         panels.push(Panel::Heat(p));
     }
     (!panels.is_empty()).then(|| fig("fig14-surface-pattern", panels, 3, (640, 640)))
@@ -453,7 +497,7 @@ fn fig02(data: &SweepData) -> Vec<Figure> {
                 })
             })
             .collect();
-        out.push(fig(&format!("fig02{tag}-snapshots"), ps, 1, (1000, 300)));
+        out.push(fig(&format!("fig02{tag}-snapshots"), ps, 1, (1000, 440)));
     }
     out
 }

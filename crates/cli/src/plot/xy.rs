@@ -216,28 +216,28 @@ impl XyPanel {
             } else {
                 style::color(s.color)
             };
-            let pts: Vec<(f64, f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|p| {
-                    p.0.is_finite()
-                        && p.1.is_finite()
-                        && (!self.y_log || p.1 > 0.0)
-                        && (!self.x_log || p.0 > 0.0)
-                })
-                .collect();
+            let drawable = |p: &(f64, f64, f64)| {
+                p.0.is_finite()
+                    && p.1.is_finite()
+                    && (!self.y_log || p.1 > 0.0)
+                    && (!self.x_log || p.0 > 0.0)
+            };
+            let pts: Vec<(f64, f64, f64)> = s.points.iter().copied().filter(drawable).collect();
             let line = matches!(s.kind, Kind::Line | Kind::LinePoints | Kind::Reference);
             let marks = matches!(s.kind, Kind::Points | Kind::LinePoints);
             let width = if s.kind == Kind::Reference { 2 } else { 3 };
             if line {
-                let clipped: Vec<(f64, f64)> = pts
-                    .iter()
-                    .map(|p| (p.0, p.1))
-                    .filter(|p| inside(&xr, p.0) && inside(&yr, p.1))
-                    .collect();
-                c.draw_series(LineSeries::new(clipped, col.stroke_width(width)))
-                    .map_err(pe)?;
+                // A point that cannot be drawn (NaN, or <= 0 on a log axis:
+                // an empty bin) breaks the line rather than being bridged.
+                for run in s.points.split(|p| !drawable(p)) {
+                    let clipped: Vec<(f64, f64)> = run
+                        .iter()
+                        .map(|p| (p.0, p.1))
+                        .filter(|p| inside(&xr, p.0) && inside(&yr, p.1))
+                        .collect();
+                    c.draw_series(LineSeries::new(clipped, col.stroke_width(width)))
+                        .map_err(pe)?;
+                }
             }
             if marks {
                 // Points outside the axes are not drawn (plotters would
