@@ -81,6 +81,38 @@ pub struct SurfaceSpec {
     pub max_samples: usize,
     /// The structure factor of the stored pattern.
     pub structure_factor: StructureFactorSpec,
+    /// Other readings of `h` from the same cells, each with its own
+    /// roughness and S(k, omega) peak (estimates `surface_<tag>_...`; no
+    /// pattern table). Our readings, for comparing definitions of `h`,
+    /// which the paper does not give.
+    pub readings: Vec<SurfaceReading>,
+}
+
+/// One more reading of the surface height (`observables.surface.readings`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SurfaceReading {
+    /// The highest layer reaching `ratio` of the reference after averaging
+    /// over `smoothing` columns (as the main reading).
+    Threshold {
+        /// theta / A_ref, in (0, 1).
+        ratio: f64,
+        /// Columns averaged (odd, >= 1).
+        smoothing: usize,
+    },
+    /// The height the column's disks would fill at the reference packing:
+    /// `sum_j A(x_i, y_j) layer / A_ref` (a smooth column count).
+    Count,
+}
+
+impl SurfaceReading {
+    /// The tag in estimate names: `r0.3_s3`, `count`.
+    pub fn tag(&self) -> String {
+        match *self {
+            SurfaceReading::Threshold { ratio, smoothing } => format!("r{ratio}_s{smoothing}"),
+            SurfaceReading::Count => "count".into(),
+        }
+    }
 }
 
 impl Default for SurfaceSpec {
@@ -96,6 +128,7 @@ impl Default for SurfaceSpec {
             stride: 1,
             max_samples: 4096,
             structure_factor: StructureFactorSpec::default(),
+            readings: Vec::new(),
         }
     }
 }
@@ -137,8 +170,31 @@ impl SurfaceSpec {
         if self.max_samples == 0 {
             return Err(out_of_range(key("max_samples"), 0, ">= 1"));
         }
+        for r in &self.readings {
+            if let SurfaceReading::Threshold { ratio, smoothing } = *r {
+                if !(ratio > 0.0 && ratio < 1.0) {
+                    return Err(out_of_range(key("readings.ratio"), ratio, "in (0, 1)"));
+                }
+                if smoothing.is_multiple_of(2) {
+                    return Err(out_of_range(
+                        key("readings.smoothing"),
+                        smoothing,
+                        "an odd integer >= 1",
+                    ));
+                }
+            }
+        }
         self.structure_factor.validate()
     }
+}
+
+/// One other reading's record: its pattern (for S(k, omega)) and series.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Extra {
+    reading: SurfaceReading,
+    heights: Vec<f64>,
+    mean: SeriesMean,
+    roughness2: SeriesMean,
 }
 
 /// The surface height on `N_gx` columns, sample by sample.
@@ -169,6 +225,9 @@ pub struct Surface {
     heights: Vec<f64>,
     mean: SeriesMean,
     roughness2: SeriesMean,
+    /// The other readings (absent in states from before they existed).
+    #[serde(default)]
+    extra: Vec<Extra>,
     /// Per-sample work space: area fraction of each cell, column-major.
     #[serde(skip)]
     cells: Vec<f64>,
@@ -215,6 +274,24 @@ impl Surface {
             heights: Vec::new(),
             mean: SeriesMean::new(),
             roughness2: SeriesMean::new(),
+            extra: spec
+                .readings
+                .iter()
+                .map(|&reading| Extra {
+                    reading: match reading {
+                        SurfaceReading::Threshold { ratio, smoothing } => {
+                            SurfaceReading::Threshold {
+                                ratio,
+                                smoothing: smoothing.min(n_x.saturating_sub(1) | 1),
+                            }
+                        }
+                        SurfaceReading::Count => SurfaceReading::Count,
+                    },
+                    heights: Vec::new(),
+                    mean: SeriesMean::new(),
+                    roughness2: SeriesMean::new(),
+                })
+                .collect(),
             cells: Vec::new(),
             corners: Vec::new(),
             smoothed: Vec::new(),
@@ -317,6 +394,90 @@ impl Surface {
     }
 }
 
+impl Surface {
+    /// One sample's heights for threshold `ratio` of the reference after
+    /// averaging the cells over `smoothing` columns, into `row`; returns
+    /// the last column's threshold.
+    fn threshold_row(
+        &mut self,
+        ratio: f64,
+        smoothing: usize,
+        reference: Reference,
+        row: &mut Vec<f64>,
+    ) -> f64 {
+        let (n_x, n_layers) = (self.n_x, self.n_layers);
+        row.clear();
+        let mut theta = 0.0;
+        let half = (smoothing / 2) as i64;
+        let inv_w = 1.0 / smoothing as f64;
+        self.smoothed.resize(n_layers, 0.0);
+        for i in 0..n_x {
+            self.smoothed.fill(0.0);
+            for k in -half..=half {
+                let c = (i as i64 + k).rem_euclid(n_x as i64) as usize;
+                let col = &self.cells[c * n_layers..(c + 1) * n_layers];
+                for (s, &a) in self.smoothed.iter_mut().zip(col) {
+                    *s += a * inv_w;
+                }
+            }
+            let col = &self.smoothed;
+            theta = ratio
+                * match reference.kind {
+                    SurfaceReference::ProfileMax => reference.profile_max,
+                    SurfaceReference::ColumnMax => col.iter().fold(0.0_f64, |a, &b| a.max(b)),
+                    SurfaceReference::Fixed => reference.fixed,
+                };
+            row.push(column_height(col, theta, self.layer));
+        }
+        theta
+    }
+
+    /// One sample's smooth column counts as heights: the column's disk
+    /// area per unit width over the running A_max.
+    fn count_row(&self, profile_max: f64, row: &mut Vec<f64>) {
+        let n_layers = self.n_layers;
+        row.clear();
+        row.extend((0..self.n_x).map(|i| {
+            let col = &self.cells[i * n_layers..(i + 1) * n_layers];
+            let area: f64 = col.iter().sum::<f64>() * self.layer;
+            if profile_max > 0.0 {
+                area / profile_max
+            } else {
+                0.0
+            }
+        }));
+    }
+}
+
+/// What a threshold is a fraction of, for one sample.
+#[derive(Clone, Copy, Debug)]
+struct Reference {
+    kind: SurfaceReference,
+    fixed: f64,
+    profile_max: f64,
+}
+
+/// The root of a mean square, its error by the delta method.
+fn rms_of(w2: Estimate) -> Estimate {
+    let rms = w2.value.max(0.0).sqrt();
+    Estimate {
+        value: rms,
+        error: if rms > 0.0 {
+            w2.error / (2.0 * rms)
+        } else {
+            f64::NAN
+        },
+    }
+}
+
+/// The mean over columns of `row` and the mean square of its deviations.
+fn mean_and_roughness2(row: &[f64]) -> (f64, f64) {
+    let n = row.len() as f64;
+    let mean = row.iter().sum::<f64>() / n;
+    let w2 = row.iter().map(|h| (h - mean) * (h - mean)).sum::<f64>() / n;
+    (mean, w2)
+}
+
 /// `int_0^x sqrt(r^2 - X^2) dX` for `|x| <= r`.
 fn chord_primitive(x: f64, r: f64) -> f64 {
     let c = (r * r - x * x).max(0.0).sqrt();
@@ -388,43 +549,38 @@ impl Accumulator for Surface {
         }
         let profile_max =
             self.profile_sum.iter().fold(0.0_f64, |a, &b| a.max(b)) / self.used as f64;
-        self.row.clear();
-        let mut theta = 0.0;
-        let half = (self.smoothing / 2) as i64;
-        let inv_w = 1.0 / self.smoothing as f64;
-        self.smoothed.resize(n_layers, 0.0);
-        for i in 0..n_x {
-            self.smoothed.fill(0.0);
-            for k in -half..=half {
-                let c = (i as i64 + k).rem_euclid(n_x as i64) as usize;
-                let col = &self.cells[c * n_layers..(c + 1) * n_layers];
-                for (s, &a) in self.smoothed.iter_mut().zip(col) {
-                    *s += a * inv_w;
-                }
-            }
-            let col = &self.smoothed;
-            theta = self.ratio
-                * match self.reference {
-                    SurfaceReference::ProfileMax => profile_max,
-                    SurfaceReference::ColumnMax => col.iter().fold(0.0_f64, |a, &b| a.max(b)),
-                    SurfaceReference::Fixed => self.reference_fraction,
-                };
-            self.row.push(column_height(col, theta, self.layer));
-        }
+        let reference = Reference {
+            kind: self.reference,
+            fixed: self.reference_fraction,
+            profile_max,
+        };
+        let mut row = std::mem::take(&mut self.row);
+        let theta = self.threshold_row(self.ratio, self.smoothing, reference, &mut row);
         self.last_threshold = theta;
-        let mean = self.row.iter().sum::<f64>() / n_x as f64;
-        let w2 = self
-            .row
-            .iter()
-            .map(|h| (h - mean) * (h - mean))
-            .sum::<f64>()
-            / n_x as f64;
+        let (mean, w2) = mean_and_roughness2(&row);
         self.mean.push(mean);
         self.roughness2.push(w2);
-        if self.times.len() < self.max_samples {
+        let store = self.times.len() < self.max_samples;
+        if store {
             self.times.push(snapshot.time);
-            self.heights.extend_from_slice(&self.row);
+            self.heights.extend_from_slice(&row);
         }
+        for k in 0..self.extra.len() {
+            match self.extra[k].reading {
+                SurfaceReading::Threshold { ratio, smoothing } => {
+                    self.threshold_row(ratio, smoothing, reference, &mut row);
+                }
+                SurfaceReading::Count => self.count_row(profile_max, &mut row),
+            }
+            let (mean, w2) = mean_and_roughness2(&row);
+            let e = &mut self.extra[k];
+            e.mean.push(mean);
+            e.roughness2.push(w2);
+            if store {
+                e.heights.extend_from_slice(&row);
+            }
+        }
+        self.row = row;
     }
 
     /// `surface_height_mean` (mean over columns and samples),
@@ -437,18 +593,9 @@ impl Accumulator for Surface {
     /// L_x`, `2 pi / T`); with several, those of [`crate::structure_factor`].
     fn estimates(&self, out: &mut BTreeMap<String, Estimate>) {
         out.insert("surface_height_mean".into(), self.mean.estimate());
-        let w2 = self.roughness2.estimate();
-        let rms = w2.value.max(0.0).sqrt();
         out.insert(
             "surface_height_rms".into(),
-            Estimate {
-                value: rms,
-                error: if rms > 0.0 {
-                    w2.error / (2.0 * rms)
-                } else {
-                    f64::NAN
-                },
-            },
+            rms_of(self.roughness2.estimate()),
         );
         out.insert(
             "surface_threshold".into(),
@@ -465,6 +612,41 @@ impl Accumulator for Surface {
                 ("sk_omega_peak_direction", peak.direction, f64::NAN),
             ] {
                 out.insert(name.into(), Estimate { value, error });
+            }
+        }
+        // The other readings: surface_<tag>_height_mean, _height_rms,
+        // _sk_omega_peak_k and _sk_omega_peak_omega.
+        for e in &self.extra {
+            let tag = e.reading.tag();
+            out.insert(format!("surface_{tag}_height_mean"), e.mean.estimate());
+            out.insert(
+                format!("surface_{tag}_height_rms"),
+                rms_of(e.roughness2.estimate()),
+            );
+            let sf = self.spectrum.enabled.then(|| {
+                StructureFactor::of_record(
+                    &self.spectrum,
+                    &self.times,
+                    &e.heights,
+                    self.n_x,
+                    self.width,
+                )
+            });
+            if let Some(peak) = sf.flatten().and_then(|s| s.peak()) {
+                out.insert(
+                    format!("surface_{tag}_sk_omega_peak_k"),
+                    Estimate {
+                        value: peak.k,
+                        error: peak.k_err,
+                    },
+                );
+                out.insert(
+                    format!("surface_{tag}_sk_omega_peak_omega"),
+                    Estimate {
+                        value: peak.omega,
+                        error: peak.omega_err,
+                    },
+                );
             }
         }
     }

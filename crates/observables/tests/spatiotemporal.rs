@@ -11,7 +11,7 @@ use edisks_observables::current::{Current, CurrentSpec};
 use edisks_observables::displacement::{Displacement, DisplacementSpec};
 use edisks_observables::holes::{Holes, HolesSpec};
 use edisks_observables::structure_factor::{StructureFactor, StructureFactorSpec, TimeWindow};
-use edisks_observables::surface::{Surface, SurfaceReference, SurfaceSpec};
+use edisks_observables::surface::{Surface, SurfaceReading, SurfaceReference, SurfaceSpec};
 use edisks_observables::{Accumulator, Estimate, Table};
 
 /// SplitMix64: a fixed-seed generator for the noise (no rand dependency).
@@ -778,4 +778,70 @@ fn specs_default_and_reject_unknown_keys() {
         ..DisplacementSpec::default()
     };
     assert!(msg(bad.validate().unwrap_err()).contains("observables.displacement.times"));
+}
+
+#[test]
+fn the_other_readings_of_h_read_square_stacks_and_leave_the_main_one_alone() {
+    // Square stacks (each disk fills pi/4 of its d x d cell): every
+    // column's profile is pi/4 up to its stack height, and a threshold
+    // reading interpolates from the top layer's centre to the empty one
+    // above, so it reads the height + 1/2 - ratio; the count reading (the
+    // column's disk area over A_max = pi/4) reads it exactly. The main
+    // reading's pattern is the same with or without the others.
+    let hs = [5, 7, 7, 6, 5, 5, 8, 9];
+    let info = system(hs.iter().sum(), hs.len() as f64);
+    let plain = SurfaceSpec {
+        smoothing: 1,
+        ..SurfaceSpec::default()
+    };
+    let spec = SurfaceSpec {
+        readings: vec![
+            SurfaceReading::Threshold {
+                ratio: 0.3,
+                smoothing: 1,
+            },
+            SurfaceReading::Threshold {
+                ratio: 0.7,
+                smoothing: 1,
+            },
+            SurfaceReading::Count,
+        ],
+        ..plain.clone()
+    };
+    let mut a = Surface::new(&plain, &info);
+    let mut b = Surface::new(&spec, &info);
+    for n in 0..3 {
+        feed_still(&mut a, &info, n as f64, n, &stacks(&hs));
+        feed_still(&mut b, &info, n as f64, n, &stacks(&hs));
+    }
+    assert_eq!(a.heights(), b.heights());
+    let e = estimates(&b);
+    let mean = hs.iter().sum::<usize>() as f64 / hs.len() as f64;
+    let rms = (hs.iter().map(|&h| (h as f64 - mean).powi(2)).sum::<f64>() / hs.len() as f64).sqrt();
+    for (tag, offset) in [("r0.3_s1", 0.2), ("r0.7_s1", -0.2), ("count", 0.0)] {
+        let h = e[&format!("surface_{tag}_height_mean")].value;
+        let w = e[&format!("surface_{tag}_height_rms")].value;
+        assert!(
+            (h - mean - offset).abs() < 1e-9,
+            "{tag}: mean {h} vs {mean} + {offset}"
+        );
+        assert!((w - rms).abs() < 1e-9, "{tag}: rms {w} vs {rms}");
+        assert!(
+            e.contains_key(&format!("surface_{tag}_sk_omega_peak_k")),
+            "{tag}"
+        );
+    }
+    // An even smoothing is refused, with its key.
+    let bad = SurfaceSpec {
+        readings: vec![SurfaceReading::Threshold {
+            ratio: 0.5,
+            smoothing: 2,
+        }],
+        ..SurfaceSpec::default()
+    };
+    let err = bad.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("observables.surface.readings.smoothing"),
+        "{err}"
+    );
 }
