@@ -135,8 +135,9 @@ pub struct PackArgs {
     /// every table (e.g. the figures' panels).
     #[arg(long, value_name = "LIST")]
     full_at: Option<String>,
-    /// A table kept at every point whatever its size (repeatable), e.g.
-    /// --keep holes_pattern.csv.
+    /// A table kept whatever its size (repeatable): NAME at every point, or
+    /// NAME@v1,v2 at replica 0 of those values; `*` matches any text, e.g.
+    /// --keep holes_pattern.csv --keep 'displacement_t*.csv@0.04,0.004'.
     #[arg(long, value_name = "FILE")]
     keep: Vec<String>,
 }

@@ -774,6 +774,7 @@ pub fn report(
     );
 
     // Fig. 15
+    o.push_str(&surface_readings_text(data));
     let _ = writeln!(o, "### Fig. 15: fluidized holes (N_w = 200)\n");
     image(&mut o, figs, md, fig_dir, "fig15-hole-pattern", "holes");
     let _ = writeln!(
@@ -804,6 +805,14 @@ pub fn report(
     // Size study.
     let _ = writeln!(o, "### Figs. 16 and 17: size dependence\n");
     o.push_str(&quote("f_250_400"));
+    // The paper states beta twice for N_w = 400: say which gives its f.
+    let (x0, p) = (paper::HELD_X0_OVER_SIGMA_G, 0.25);
+    let _ = writeln!(
+        o,
+        "*The paper contradicts itself here*: the text gives β = 0.82 for N_w = 400 (Sec. IV.A), the caption of Fig. 16 β = 0.80. With x0/σ_G = {x0} and p = {p}, the flatness formula gives f = {:.1} for β = 0.82 and {:.1} for β = 0.80; only the caption's value gives the stated f ≈ 23. Our figure draws the text's 0.82.\n",
+        edisks_observables::flatness(x0, 0.82, p),
+        edisks_observables::flatness(x0, 0.80, p),
+    );
     if sizes.is_empty() {
         let _ = writeln!(
             o,
@@ -1051,6 +1060,54 @@ fn hole_readings_text(data: &SweepData) -> String {
         o.push('\n');
     }
     o.push_str("\nThe paper: the hole fraction is about 1/2 at Λ_LG, and in GTP the longest lifetime drops sharply (Sec. IV.C). Replicas are merged as elsewhere (a longest lifetime as their mean).\n\n");
+    o
+}
+
+/// The other readings of h (`observables.surface.readings`) at every Λ
+/// that measured them: roughness and S(k, ω) peak per reading (empty
+/// without any).
+fn surface_readings_text(data: &SweepData) -> String {
+    let mut tags: Vec<String> = data
+        .groups
+        .iter()
+        .flat_map(|g| g.merged.keys())
+        .filter_map(|k| k.strip_prefix("surface_")?.strip_suffix("_height_rms"))
+        .filter(|t| *t != "height")
+        .map(String::from)
+        .collect();
+    tags.sort();
+    tags.dedup();
+    if tags.is_empty() {
+        return String::new();
+    }
+    let mut o = String::from(
+        "Readings of h (ours; the paper defines none): `rT_sS` is the highest layer reaching T of A_max after averaging over S columns (the main reading is r0.5_s3), `count` the column's disk area over A_max (a smooth column count). Per reading: roughness (rms of h − ⟨h⟩_x), and the S(k, ω) peak.\n\n| Λ | reading | roughness (d) | k_max | ω_max |\n|---|---|---|---|---|\n",
+    );
+    for g in &data.groups {
+        if !g.get("surface_height_rms").mean.is_finite() {
+            continue;
+        }
+        let _ = writeln!(
+            o,
+            "| {:.1} | r0.5_s3 (main) | {} | {} | {} |",
+            g.lambda,
+            pm(g.get("surface_height_rms")),
+            pm(g.get("sk_omega_peak_k")),
+            pm(g.get("sk_omega_peak_omega"))
+        );
+        for t in &tags {
+            let get = |k: &str| g.get(&format!("surface_{t}_{k}"));
+            let _ = writeln!(
+                o,
+                "| {:.1} | {t} | {} | {} | {} |",
+                g.lambda,
+                pm(get("height_rms")),
+                pm(get("sk_omega_peak_k")),
+                pm(get("sk_omega_peak_omega"))
+            );
+        }
+    }
+    o.push('\n');
     o
 }
 

@@ -9,8 +9,10 @@
 //! run's, unchanged). A table still larger than the limit once compressed
 //! (the surface pattern and its spectrum, 5120 samples of 200 columns) is
 //! kept only at the values given by `--full-at` (the paper's figure
-//! panels) or when named by `--keep`, and listed in DEST/pack.json
-//! elsewhere: the summary keeps its scalars. Never copied: checkpoints, state files and snapshots
+//! panels) or where a `--keep` rule names it (`NAME`, or `NAME@v1,v2`: at
+//! those values of the swept parameter only, replica 0; `*` in NAME
+//! matches any text), and listed in DEST/pack.json elsewhere: the summary
+//! keeps its scalars. Never copied: checkpoints, state files and snapshots
 //! (`final.xyz`), which a report does not read. Points not finished are
 //! left out; packing again adds the points finished since, and a point
 //! already packed is left as it is.
@@ -39,9 +41,36 @@ pub struct PackOptions {
     /// Parameter values (as in the sweep: g for gravity.g) whose points
     /// keep every table.
     pub full_at: Vec<f64>,
-    /// Tables kept at every point whatever their size (e.g. the hole
-    /// pattern, which the report reads again at every Λ).
+    /// Rules for tables kept whatever their size: `NAME` at every point
+    /// (e.g. the hole pattern, which the report reads again at every Λ),
+    /// `NAME@v1,v2` at replica 0 of those values (the figures' panels).
     pub keep: Vec<String>,
+}
+
+/// Whether a rule of `keep` keeps `file` at the point of `value`, `replica`.
+fn kept(keep: &[String], file: &str, value: f64, replica: u32) -> bool {
+    keep.iter().any(|rule| {
+        let (name, at) = match rule.split_once('@') {
+            Some((n, v)) => (n, Some(v)),
+            None => (rule.as_str(), None),
+        };
+        let matches = match name.split_once('*') {
+            Some((pre, post)) => {
+                file.len() >= pre.len() + post.len()
+                    && file.starts_with(pre)
+                    && file.ends_with(post)
+            }
+            None => file == name,
+        };
+        matches
+            && at.is_none_or(|list| {
+                replica == 0
+                    && list
+                        .split(',')
+                        .filter_map(|v| v.trim().parse::<f64>().ok())
+                        .any(|v| same(v, value))
+            })
+    })
 }
 
 /// DEST/pack.json: what was left out, by point, and when each point's
@@ -78,7 +107,7 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
         dropped: Vec::new(),
         finished_at: finished_times(dest),
     };
-    let (mut packed, mut kept, mut unfinished) = (0, 0, 0);
+    let (mut packed, mut already, mut unfinished) = (0, 0, 0);
     for e in &manifest.points {
         let from = Manifest::point_dir(sweep, e);
         let to = Manifest::point_dir(dest, e);
@@ -87,7 +116,7 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
             continue;
         }
         if finished(&to) {
-            kept += 1;
+            already += 1;
             continue;
         }
         let full = opts.full_at.iter().any(|&v| same(v, e.point.value));
@@ -101,7 +130,8 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
                 continue;
             }
             let gz = gzip(&bytes)?;
-            if gz.len() as u64 > opts.max_bytes && !full && !opts.keep.contains(&file) {
+            let keep = full || kept(&opts.keep, &file, e.point.value, e.point.replica);
+            if gz.len() as u64 > opts.max_bytes && !keep {
                 record.dropped.push(Dropped {
                     point: e.dir.clone(),
                     file,
@@ -137,7 +167,7 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
     bytes.push(b'\n');
     write_atomic(&dest.join("pack.json"), &bytes)?;
     Ok(format!(
-        "edisks pack: {packed} point(s) packed into {}, {kept} already there, {unfinished} not finished",
+        "edisks pack: {packed} point(s) packed into {}, {already} already there, {unfinished} not finished",
         dest.display()
     ))
 }
@@ -245,6 +275,23 @@ pub fn read_table_text(path: &Path) -> Result<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn keep_rules_name_files_everywhere_or_at_values_of_replica_zero() {
+        let keep = [
+            "holes_pattern.csv".to_string(),
+            "displacement_t*.csv@0.04,0.004".to_string(),
+        ];
+        assert!(kept(&keep, "holes_pattern.csv", 0.01, 1));
+        assert!(kept(&keep, "displacement_t100.csv", 0.004, 0));
+        assert!(
+            !kept(&keep, "displacement_t100.csv", 0.004, 1),
+            "replica 0 only"
+        );
+        assert!(!kept(&keep, "displacement_t100.csv", 0.01, 0));
+        assert!(!kept(&keep, "surface_pattern.csv", 0.04, 0));
+        assert!(!kept(&keep, "displacement_t.cs", 0.04, 0));
+    }
 
     #[test]
     fn a_compressed_table_reads_back_as_the_same_text() {
