@@ -627,6 +627,25 @@ pub fn report(
         cp.len(),
         fl.len()
     );
+    // The mean hides the points where the two part (the review found 16
+    // and 23 d at 833 and 909): list every fluidized point's gap.
+    let gaps: Vec<String> = fl
+        .iter()
+        .map(|g| {
+            format!(
+                "{:+.1} ({:.1})",
+                g.get("h_fmax").mean - g.get("h_amax").mean,
+                g.lambda
+            )
+        })
+        .collect();
+    if !gaps.is_empty() {
+        let _ = writeln!(
+            o,
+            "H_fmax − H_Amax (d) per fluidized point (Λ): {}.\n",
+            gaps.join(", ")
+        );
+    }
 
     // Fig. 9
     let _ = writeln!(o, "### Fig. 9: A_max and A(H_fmax) in CP\n");
@@ -706,6 +725,7 @@ pub fn report(
         "> *Paper (Sec. III.E)*: at Λ = 25 domains of collective motion in one direction, with feedback between 200 τ and 400 τ; at 175.4 smaller domains and convection; in LFP vortex-like convection at the hole; in GTP disks from the broken layer reach across the periodic boundary.\n\n\
          Ours: one segment per disk from its position at the start of production (dark: moving right, light: left), over the elapsed time in each title.\n"
     );
+    o.push_str(&drift_text(data, figs, md, fig_dir));
 
     // Fig. 13
     let _ = writeln!(o, "### Fig. 13: particle current in CP\n");
@@ -1108,6 +1128,35 @@ fn surface_readings_text(data: &SweepData) -> String {
         }
     }
     o.push('\n');
+    o
+}
+
+/// Fig. 11's bed drift: the mean horizontal displacement of the bed at
+/// Λ = 25 over each panel's time against the spread about it, and the
+/// panels drawn less that drift (empty without the tables).
+fn drift_text(data: &SweepData, figs: &[Figure], md: &Path, fig_dir: &Path) -> String {
+    let rows: Vec<String> = [100.0, 200.0, 300.0, 400.0]
+        .into_iter()
+        .filter_map(|t| {
+            let (d, rms) = crate::plot::bed_drift(data, 25.0, t)?;
+            Some(format!("{d:+.2} d (rms about it {rms:.2} d) over {t:.0} τ"))
+        })
+        .collect();
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut o = format!(
+        "At Λ = 25 the bed's mean horizontal displacement (a drift of the bed as a whole, its horizontal momentum, which the thermal floor relaxes only slowly) is {}. Where the drift is as large as the spread about it, it paints the raw panels one way; the domains of collective motion and their reversals are what is left once it is taken out (ours, below: each displacement less the bed's mean). The paper draws raw displacements and does not say whether its bed drifted.\n\n",
+        rows.join(", ")
+    );
+    image(
+        &mut o,
+        figs,
+        md,
+        fig_dir,
+        "fig11b-displacement-relative",
+        "displacements 25 relative",
+    );
     o
 }
 

@@ -21,6 +21,7 @@ use plotters::prelude::*;
 pub use arrows::ArrowPanel;
 pub use disks::DiskPanel;
 pub use heat::HeatPanel;
+pub use runs_figs::bed_drift;
 pub use xy::XyPanel;
 
 /// One panel of a figure.

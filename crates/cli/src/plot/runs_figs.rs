@@ -519,7 +519,7 @@ fn read_xyz(path: &Path) -> Option<Vec<(f64, f64)>> {
     )
 }
 
-fn arrows(t: &Table) -> Vec<(f64, f64, f64, f64)> {
+fn arrows(t: &Table) -> Vec<Arrow> {
     let (Some(x0), Some(y0), Some(dx), Some(dy)) =
         (t.col("x0"), t.col("y0"), t.col("dx"), t.col("dy"))
     else {
@@ -530,23 +530,62 @@ fn arrows(t: &Table) -> Vec<(f64, f64, f64, f64)> {
         .collect()
 }
 
-fn arrow_panel(data: &SweepData, l: f64, t: f64, fig_no: &str) -> Option<Panel> {
+/// One disk's (x0, y0, dx, dy).
+type Arrow = (f64, f64, f64, f64);
+
+/// The displacements of the point at `l` over `t`, the top of its bed
+/// (99th percentile of the start heights + 3 d; a few disks fly far
+/// higher) and the bed's mean horizontal displacement (the collective
+/// drift: the mean dx of the disks starting below that top).
+fn displacements(data: &SweepData, l: f64, t: f64) -> Option<(Vec<Arrow>, f64, f64)> {
     let g = data.at_lambda(l)?;
     let tab = Table::read_opt(&g.first().dir.join(format!("displacement_t{t:.0}.csv")))?;
     let a = arrows(&tab);
     if a.is_empty() {
         return None;
     }
-    // Show the bed: up to a little above its highest start position
-    // (99th percentile; a few disks fly far higher).
     let mut ys: Vec<f64> = a.iter().map(|p| p.1).collect();
     ys.sort_by(f64::total_cmp);
     let top = ys[(ys.len() * 99) / 100] + 3.0;
-    Some(Panel::Arrows(ArrowPanel {
-        title: format!(
+    let bed: Vec<f64> = a.iter().filter(|p| p.1 <= top).map(|p| p.2).collect();
+    let drift = bed.iter().sum::<f64>() / bed.len() as f64;
+    Some((a, top, drift))
+}
+
+/// The bed's collective drift at `l` over `t` (mean dx of the bed's
+/// disks) and the rms of dx about it, for the report.
+pub fn bed_drift(data: &SweepData, l: f64, t: f64) -> Option<(f64, f64)> {
+    let (a, top, drift) = displacements(data, l, t)?;
+    let d: Vec<f64> = a
+        .iter()
+        .filter(|p| p.1 <= top)
+        .map(|p| p.2 - drift)
+        .collect();
+    let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
+    Some((drift, rms))
+}
+
+/// One panel of displacement arrows; with `relative`, each less the bed's
+/// mean displacement (ours: the paper draws raw displacements, and a
+/// drift of the whole bed then paints every panel one way).
+fn arrow_panel(data: &SweepData, l: f64, t: f64, fig_no: &str, relative: bool) -> Option<Panel> {
+    let (mut a, top, drift) = displacements(data, l, t)?;
+    let title = if relative {
+        for p in &mut a {
+            p.2 -= drift;
+        }
+        format!(
+            "Fig. {fig_no}: {}, over {t:.0} τ less the bed's mean dx = {drift:+.2} d (ours)",
+            lam(l)
+        )
+    } else {
+        format!(
             "Fig. {fig_no}: {}, displacements over {t:.0} τ (dark: rightward)",
             lam(l)
-        ),
+        )
+    };
+    Some(Panel::Arrows(ArrowPanel {
+        title,
         arrows: a,
         width: data.width(),
         y: (0.0, top),
@@ -557,10 +596,17 @@ fn fig11_12(data: &SweepData) -> Vec<Figure> {
     let mut out = Vec::new();
     let p11: Vec<Panel> = [100.0, 200.0, 300.0, 400.0]
         .into_iter()
-        .filter_map(|t| arrow_panel(data, 25.0, t, "11"))
+        .filter_map(|t| arrow_panel(data, 25.0, t, "11", false))
         .collect();
     if !p11.is_empty() {
         out.push(fig("fig11-displacement", p11, 1, (1000, 320)));
+    }
+    let p11b: Vec<Panel> = [100.0, 200.0, 300.0, 400.0]
+        .into_iter()
+        .filter_map(|t| arrow_panel(data, 25.0, t, "11", true))
+        .collect();
+    if !p11b.is_empty() {
+        out.push(fig("fig11b-displacement-relative", p11b, 1, (1000, 320)));
     }
     let p12: Vec<Panel> = [
         (175.4, 150.0, "12a"),
@@ -568,7 +614,7 @@ fn fig11_12(data: &SweepData) -> Vec<Figure> {
         (400.0, 50.0, "12c"),
     ]
     .into_iter()
-    .filter_map(|(l, t, n)| arrow_panel(data, l, t, n))
+    .filter_map(|(l, t, n)| arrow_panel(data, l, t, n, false))
     .collect();
     if !p12.is_empty() {
         out.push(fig("fig12-displacement", p12, 1, (1000, 320)));
