@@ -364,6 +364,11 @@ fn phase_section(out: &mut String, data: &SweepData, ph: &Phases) {
         reference("cusp_lg").value
     );
     out.push_str(&lg_signals_text(data, ph));
+    out.push_str(&replica_agreement(data));
+    let _ = writeln!(
+        out,
+        "- The C(R) rule depends on N_w: at Λ = 454.5 the minimum of C/C(0) lies at R ≈ 80-110 d, just beyond L_x/2 = 100 at N_w = 200 (read GTP) and inside L_x/2 = 200 at N_w = 400 (read LFP; `scenes/sweeps/correlation-size.toml`, docs/observables.md). So the rule finds where the velocity pattern outgrows half the box, and Λ_LG from it moves with N_w; the other signals above do not depend on that reading."
+    );
     if !ph.out_of_order.is_empty() {
         let _ = writeln!(
             out,
@@ -1157,6 +1162,42 @@ fn drift_text(data: &SweepData, figs: &[Figure], md: &Path, fig_dir: &Path) -> S
         "fig11b-displacement-relative",
         "displacements 25 relative",
     );
+    o
+}
+
+/// Whether the replicas of each Λ read the same phase, each alone.
+fn replica_agreement(data: &SweepData) -> String {
+    let mut agree = Vec::new();
+    let mut differ = Vec::new();
+    for g in data.groups.iter().filter(|g| g.runs.len() >= 2) {
+        let ph = crate::phases::replica_phases(g);
+        let names: Vec<&str> = ph.iter().map(|p| p.map_or("n/a", |p| p.name())).collect();
+        if ph.iter().all(|p| p.is_some() && *p == ph[0]) {
+            agree.push(format!("{:.1}", g.lambda));
+        } else {
+            differ.push(format!("{:.1} ({})", g.lambda, names.join(" / ")));
+        }
+    }
+    if agree.is_empty() && differ.is_empty() {
+        return String::new();
+    }
+    let mut o = format!(
+        "- Replicas read alone (the same tests per point): the same phase at Λ = {}",
+        if agree.is_empty() {
+            "none".into()
+        } else {
+            agree.join(", ")
+        }
+    );
+    if differ.is_empty() {
+        o.push_str(".\n");
+    } else {
+        let _ = writeln!(
+            o,
+            "; they differ at Λ = {}: there the phase cannot be decided at this run length.",
+            differ.join(", ")
+        );
+    }
     o
 }
 

@@ -113,6 +113,45 @@ fn turbulent(g: &Group) -> Option<bool> {
     Some(at >= ARGMIN_THRESHOLD && min < 0.0)
 }
 
+/// Each replica of a group read alone by the same per-point tests (f's
+/// onset, then the C(R) rule): its phase, or None where a test lacks data.
+/// A replica below the sweep's onset but itself fluidized reads LFP/GTP,
+/// so disagreement near Λ_CL shows.
+pub fn replica_phases(g: &Group) -> Vec<Option<Phase>> {
+    g.runs
+        .iter()
+        .map(|r| {
+            let one = Group {
+                value: g.value,
+                lambda: g.lambda,
+                runs: vec![r.clone()],
+                merged: r
+                    .scalars
+                    .iter()
+                    .map(|(k, &(mean, error))| {
+                        (
+                            k.clone(),
+                            crate::merge::Merged {
+                                mean,
+                                error,
+                                count: 1,
+                            },
+                        )
+                    })
+                    .collect(),
+            };
+            match fluidized(&one)? {
+                false => Some(Phase::Cp),
+                true => match turbulent(&one) {
+                    Some(true) => Some(Phase::Gtp),
+                    Some(false) => Some(Phase::Lfp),
+                    None => None,
+                },
+            }
+        })
+        .collect()
+}
+
 /// Classifies every group of the sweep.
 pub fn classify(data: &SweepData) -> Phases {
     let gs = &data.groups;
@@ -345,5 +384,51 @@ mod tests {
             })
             .collect();
         assert_eq!(cusps(&p), Some((4.0, 8.0)));
+    }
+
+    #[test]
+    fn replicas_are_read_alone_and_their_disagreement_shows() {
+        use crate::manifest::{Entry, Status};
+        use crate::points_data::Run;
+        use crate::sweep_plan::Point;
+        // Two replicas at one Λ: f(H_fmax) 20 ± 1 and 5 ± 1, both with a
+        // C(R) minimum inside the range: LFP and CP. Merged they would be
+        // one point; alone they differ.
+        let run = |f: f64, replica: u32| {
+            let scalars = [
+                ("flatness_max", (f, 1.0)),
+                ("vx_corr_argmin_over_half", (0.3, f64::NAN)),
+                ("vx_corr_min", (-0.05, 0.01)),
+            ]
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect();
+            Run {
+                entry: Entry {
+                    point: Point {
+                        name: format!("p{replica}"),
+                        index: 0,
+                        value: 0.004,
+                        replica,
+                        seed: 1,
+                        overrides: Vec::new(),
+                    },
+                    dir: String::new(),
+                    status: Status::Done,
+                    exit_code: Some(0),
+                    wall_seconds: None,
+                },
+                dir: std::path::PathBuf::new(),
+                summary: serde_json::Value::Null,
+                scalars,
+            }
+        };
+        let g = Group {
+            value: 0.004,
+            lambda: 250.0,
+            runs: vec![run(20.0, 0), run(5.0, 1)],
+            merged: Default::default(),
+        };
+        assert_eq!(replica_phases(&g), [Some(Phase::Lfp), Some(Phase::Cp)]);
     }
 }
