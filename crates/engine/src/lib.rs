@@ -19,7 +19,6 @@ mod cells;
 mod checkpoint;
 mod disks;
 mod error;
-mod exit;
 mod init;
 mod kind;
 mod lookahead;

@@ -3,12 +3,11 @@
 
 use edisks_bath::Rng;
 use edisks_events::{CalendarQueue, Event, LazyScheduler, NO_PARTNER, Popped};
-use edisks_geometry::{Field, Vec2, time_to_contact_disk_disk};
+use edisks_geometry::{Field, Vec2, time_of_cell_exit, time_of_contact_disk_disk_before};
 
 use crate::boundary::Boundary;
 use crate::cells::{Grid, Neighbour, PairStencil};
 use crate::disks::{BestPair, Disk, Disks, NONE};
-use crate::exit::cell_exit;
 use crate::kind::Kind;
 use crate::rules::CollisionRule;
 use crate::{
@@ -21,6 +20,8 @@ pub(crate) type Scheduler = LazyScheduler<Kind, CalendarQueue<Event<Kind>>>;
 const COLLAPSE_WINDOW: u64 = 1 << 20;
 /// Simulated time a collapse window must advance, in tau.
 const COLLAPSE_MIN_ADVANCE: f64 = 1e-9;
+/// The disk diameter: the unit of length.
+const DIAMETER: f64 = 1.0;
 
 /// One system of disks and everything that advances it.
 pub(crate) struct System<F: Field, B: Boundary, C: CollisionRule, O: Observer> {
@@ -176,10 +177,14 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             let dj = &disks[j as usize];
             if dj.t <= t0 {
                 let (rj, vj) = dj.at(&self.field, t0);
-                if let Some(t) = contact_from(t0, a.r - rj, a.v - vj, h[0]) {
+                if let Some(t) =
+                    time_of_contact_disk_disk_before(a.r - rj, a.v - vj, t0, DIAMETER, h[0])
+                {
                     self.offer(t, j, &mut best[0], &mut h[0]);
                 }
-                if let Some(t) = contact_from(t0, b.r - rj, b.v - vj, h[1]) {
+                if let Some(t) =
+                    time_of_contact_disk_disk_before(b.r - rj, b.v - vj, t0, DIAMETER, h[1])
+                {
                     self.offer(t, j, &mut best[1], &mut h[1]);
                 }
             } else {
@@ -341,7 +346,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             let t = d.t + dt;
             (wall_time, wall_kind) = (if t < now { now } else { t }, kind);
         }
-        let (exit, exit_kind) = cell_exit(d.r, d.v, d.t, g, lo, hi, now);
+        let (exit, exit_kind) = time_of_cell_exit::<Kind>(d.r, d.v, d.t, g, lo, hi, now);
         let best = if exit < wall_time {
             Some((exit, exit_kind))
         } else if wall_time < f64::INFINITY {
@@ -752,27 +757,7 @@ fn pair_time<F: Field, const SHIFTED: bool>(
     if SHIFTED {
         dr -= s;
     }
-    contact_from(t0, dr, dv, horizon)
-}
-
-/// The contact time of a pair with separation `dr` and relative velocity
-/// `dv` at local time `t0`, or None if they recede or cannot touch before
-/// `horizon`.
-#[inline(always)]
-fn contact_from(t0: f64, dr: Vec2, dv: Vec2, horizon: f64) -> Option<f64> {
-    // Cheap rejections before the square root: receding pairs (and a disk
-    // against itself: dr = dv = 0), and pairs that cannot touch before the
-    // horizon (the smaller root is at least c / (2 |b|); the factor's slack
-    // keeps round-off from pruning a contact right at the horizon).
-    let bq = dr.dot(&dv);
-    if bq >= 0.0 {
-        return None;
-    }
-    let c = dr.norm_squared() - 1.0;
-    if c > -2.000_001 * bq * (horizon - t0) {
-        return None;
-    }
-    time_to_contact_disk_disk(dr, dv, 1.0).map(|dt| t0 + dt)
+    time_of_contact_disk_disk_before(dr, dv, t0, DIAMETER, horizon)
 }
 
 #[cfg(test)]

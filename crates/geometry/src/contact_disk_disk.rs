@@ -47,8 +47,55 @@ pub fn time_to_contact_disk_disk(dr: Vec2, dv: Vec2, diameter: f64) -> Option<f6
     None
 }
 
+/// Time at which two disks of equal diameter first touch, given their
+/// relative position `dr` and velocity `dv` at time `t0` (a delayed state),
+/// or `None` if they recede, pass by, or cannot touch by `horizon` (a time
+/// on the clock of `t0`, normally `>= t0`: the earliest event already known).
+///
+/// A contact is exactly `t0 + `[`time_to_contact_disk_disk`]`(dr, dv,
+/// diameter)`, the same bits; the horizon only decides which ones are
+/// worth its square root. With `b = dr . dv < 0` (approaching) and
+/// `c = |dr|^2 - diameter^2`, the contact is at least `c / (2 |b|)` after
+/// `t0` (and at most twice that), so a pair with
+/// `c > -2.000001 b (horizon - t0)` is dropped before the square root:
+/// - a pair whose exact contact (of the given `dr`, `dv`) is at or before
+///   the horizon is never dropped: the factor's slack over 2 (5e-7
+///   relative) absorbs the rounding of `b`, `c` and the product. Only a
+///   pair grazing so closely that the kernel's own rounding exceeds that
+///   slack can be dropped with a rounded contact `dt <= horizon - t0`;
+/// - a contact later than `2.00001 (horizon - t0)` is always dropped;
+/// - in between it may go either way, and when kept it is exact;
+/// - `horizon = +INFINITY` keeps every contact.
+///
+/// Like the kernel, the result is bitwise symmetric under `(dr, dv) ->
+/// (-dr, -dv)` and never NaN for finite input. Inlined always: it is the
+/// body of the engine's candidate loop.
+#[inline(always)]
+pub fn time_of_contact_disk_disk_before(
+    dr: Vec2,
+    dv: Vec2,
+    t0: f64,
+    diameter: f64,
+    horizon: f64,
+) -> Option<f64> {
+    // Cheap rejections before the square root: receding pairs (and a disk
+    // against itself: dr = dv = 0), and pairs that cannot touch before the
+    // horizon. These are the kernel's own `b` and `c` by the same
+    // operations (the same bits), which the compiler shares with it.
+    let bq = dr.dot(&dv);
+    if bq >= 0.0 {
+        return None;
+    }
+    let c = dr.norm_squared() - diameter * diameter;
+    if c > -2.000_001 * bq * (horizon - t0) {
+        return None;
+    }
+    time_to_contact_disk_disk(dr, dv, diameter).map(|dt| t0 + dt)
+}
+
 #[cfg(test)]
 mod tests {
+    use super::time_of_contact_disk_disk_before as contact_before;
     use super::time_to_contact_disk_disk as contact;
     use crate::Vec2;
 
@@ -93,6 +140,24 @@ mod tests {
         // Impact parameter 0.6: contact when the x gap is 0.8, i.e. x = 0.8.
         let t = contact(Vec2::new(3.8, 0.6), Vec2::new(-1.0, 0.0), 1.0).unwrap();
         assert!((t - 3.0).abs() <= 4.0 * f64::EPSILON, "{t}");
+    }
+
+    #[test]
+    fn horizon_prunes_late_contacts_only() {
+        // Gap 1 closing at speed 2 from t0 = 3: contact at 3.5.
+        let (dr, dv) = (Vec2::new(2.0, 0.0), Vec2::new(-2.0, 0.0));
+        assert_eq!(contact_before(dr, dv, 3.0, 1.0, f64::INFINITY), Some(3.5));
+        assert_eq!(contact_before(dr, dv, 3.0, 1.0, 3.5), Some(3.5));
+        // c / (2 |b|) = 3 / 8: pruned once the horizon is closer than that.
+        assert_eq!(
+            contact_before(dr, dv, 3.0, 1.0, 3.0 + 0.375 * 1.000_001),
+            Some(3.5)
+        );
+        assert_eq!(contact_before(dr, dv, 3.0, 1.0, 3.374), None);
+        // Receding: never, whatever the horizon; touching: now.
+        assert_eq!(contact_before(-dr, dv, 3.0, 1.0, f64::INFINITY), None);
+        let touching = Vec2::new(1.0, 0.0);
+        assert_eq!(contact_before(touching, dv, 3.0, 1.0, 3.0), Some(3.0));
     }
 
     #[test]

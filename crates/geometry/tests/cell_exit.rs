@@ -1,4 +1,7 @@
-//! Properties of `time_to_cell_exit`.
+//! Properties of `time_of_cell_exit`.
+//!
+//! Most properties ask from the present state (`t0 = now = 0`, where times
+//! are durations); the last ones ask from delayed states, as the engine does.
 //!
 //! The oracle is a brute-force search over the four edges with the generic
 //! `quadratic_roots` (first root >= 0 at which the motion points outward).
@@ -10,10 +13,20 @@
 mod common;
 
 use common::{EPS, SAMPLES, config, fly, gravity, log_uniform, samples_before, signed_or_zero};
-use edisks_geometry::{CellExit, Vec2, quadratic_roots, time_to_cell_exit};
+use edisks_geometry::{CellExit, Vec2, quadratic_roots, time_of_cell_exit};
 use proptest::prelude::*;
 
 const INF: f64 = f64::INFINITY;
+
+/// The exit from the delayed state `(r0, v0)` at `t0`, asked at `now`.
+fn exit_from(r0: Vec2, v0: Vec2, t0: f64, g: f64, lo: Vec2, hi: Vec2, now: f64) -> (f64, CellExit) {
+    time_of_cell_exit(r0, v0, t0, g, lo, hi, now)
+}
+
+/// The exit from the present state: `t0 = now = 0`.
+fn exit_now(r: Vec2, v: Vec2, g: f64, lo: Vec2, hi: Vec2) -> (f64, CellExit) {
+    exit_from(r, v, 0.0, g, lo, hi, 0.0)
+}
 
 /// A cell `[lo, hi)` of size 0.1..10 with its corner at the origin or
 /// anywhere up to 1e6, a centre strictly inside it, and which y edges are
@@ -105,8 +118,8 @@ fn ambiguous(r: Vec2, v: Vec2, g: f64, lo: Vec2, hi: Vec2) -> bool {
         let rise = v.y * v.y / (2.0 * g);
         (r.y + rise - hi.y).abs() <= 1e-9 * (rise + sc)
     };
-    let x_only = time_to_cell_exit(r, v, g, Vec2::new(lo.x, -INF), Vec2::new(hi.x, INF)).0;
-    let y_only = time_to_cell_exit(r, v, g, Vec2::new(-INF, lo.y), Vec2::new(INF, hi.y)).0;
+    let x_only = exit_now(r, v, g, Vec2::new(lo.x, -INF), Vec2::new(hi.x, INF)).0;
+    let y_only = exit_now(r, v, g, Vec2::new(-INF, lo.y), Vec2::new(INF, hi.y)).0;
     let corner = x_only.is_finite() && (x_only - y_only).abs() <= 1e-9 * (x_only + sc / v.norm());
     tangent || corner
 }
@@ -123,7 +136,7 @@ proptest! {
         v in velocity(),
         g in gravity(),
     ) {
-        let (t, e) = time_to_cell_exit(r, v, g, lo, hi);
+        let (t, e) = exit_now(r, v, g, lo, hi);
         let (t_o, e_o) = oracle(r, v, g, lo, hi);
         let sc = scale(r, lo, hi);
         prop_assert!(t >= 0.0 && !t.is_nan(), "t = {t}");
@@ -172,7 +185,7 @@ proptest! {
         let room = hi.y - r.y;
         let apex_rise = if above { room * (1.0 + margin) } else { room * (1.0 - margin) };
         let v = Vec2::new(0.0, (2.0 * g * apex_rise).sqrt());
-        let (t, e) = time_to_cell_exit(r, v, g, lo, hi);
+        let (t, e) = exit_now(r, v, g, lo, hi);
         prop_assert_eq!(e, if above { CellExit::Up } else { CellExit::Down });
         let edge = if above { hi.y } else { lo.y };
         let miss = (fly(r, v, g, t).y - edge).abs();
@@ -189,8 +202,8 @@ proptest! {
         shift in (-1e6..1e6f64, -1e6..1e6f64),
     ) {
         let shift = Vec2::new(shift.0, shift.1);
-        let (t0, e0) = time_to_cell_exit(r, v, g, lo, hi);
-        let (t1, e1) = time_to_cell_exit(r + shift, v, g, lo + shift, hi + shift);
+        let (t0, e0) = exit_now(r, v, g, lo, hi);
+        let (t1, e1) = exit_now(r + shift, v, g, lo + shift, hi + shift);
         if ambiguous(r, v, g, lo, hi) || e0 == CellExit::Never {
             prop_assert!(e1 == e0 || ambiguous(r, v, g, lo, hi), "{e0:?} became {e1:?}");
             return Ok(());
@@ -208,9 +221,9 @@ proptest! {
         v in velocity(),
         g in gravity(),
     ) {
-        let (t, e) = time_to_cell_exit(r, v, g, lo, hi);
+        let (t, e) = exit_now(r, v, g, lo, hi);
         let m = |p: Vec2| Vec2::new(-p.x, p.y);
-        let (tm, em) = time_to_cell_exit(m(r), m(v), g, Vec2::new(-hi.x, lo.y), Vec2::new(-lo.x, hi.y));
+        let (tm, em) = exit_now(m(r), m(v), g, Vec2::new(-hi.x, lo.y), Vec2::new(-lo.x, hi.y));
         let swapped = match e {
             CellExit::Left => CellExit::Right,
             CellExit::Right => CellExit::Left,
@@ -229,17 +242,96 @@ proptest! {
         g in gravity(),
         frac in 0.0..0.99f64,
     ) {
-        let (t, e) = time_to_cell_exit(r, v, g, lo, hi);
+        let (t, e) = exit_now(r, v, g, lo, hi);
         prop_assume!(t.is_finite() && !ambiguous(r, v, g, lo, hi));
         let tau = frac * t;
         let (r1, v1) = (fly(r, v, g, tau), Vec2::new(v.x, v.y - g * tau));
-        let (rest, e1) = time_to_cell_exit(r1, v1, g, lo, hi);
+        let (rest, e1) = exit_now(r1, v1, g, lo, hi);
         let sc = scale(r, lo, hi);
         let tol = pos_tol(sc, v, g, t) / exit_speed(v, g, t, e) + 16.0 * EPS * t;
         prop_assert!((tau + rest - t).abs() <= tol, "t = {t}, tau + rest = {}", tau + rest);
         if !ambiguous(r1, v1, g, lo, hi) {
             prop_assert_eq!(e, e1);
         }
+    }
+}
+
+/// A time on the engine's local clock: exactly 0 one time in four, else up
+/// to 1e3 (a rebase interval's worth).
+fn clock() -> impl Strategy<Value = f64> {
+    prop_oneof![1 => Just(0.0), 3 => log_uniform(-3.0, 3.0)]
+}
+
+proptest! {
+    #![proptest_config(config(10_000, 0xCE11_0002))]
+
+    /// The answer from a delayed state does not depend on when it is asked:
+    /// for every `now` between the state time and the exit, the same bits
+    /// and the same edge. This is what lets the engine re-predict a disk
+    /// from its unchanged state (after a crossing, a restart) and schedule
+    /// the very same event.
+    #[test]
+    fn delayed_answer_is_the_same_bits_whenever_asked(
+        (lo, hi, r) in cell(),
+        v in velocity(),
+        g in gravity(),
+        t0 in clock(),
+        frac in prop_oneof![Just(0.0), 0.0..1.0f64],
+    ) {
+        let (t, e) = exit_from(r, v, t0, g, lo, hi, t0);
+        prop_assert!(t >= t0 && !t.is_nan(), "t = {t}, t0 = {t0}");
+        prop_assume!(t.is_finite() && t > t0);
+        let now = t0 + frac * (t - t0);
+        prop_assume!(now < t);
+        let (t1, e1) = exit_from(r, v, t0, g, lo, hi, now);
+        prop_assert_eq!(e1, e, "asked at {}", now);
+        prop_assert_eq!(t1.to_bits(), t.to_bits(), "t = {}, asked at {} gives {}", t, now, t1);
+    }
+
+    /// From a delayed state `tau` in the past (flown back from a present
+    /// state inside the cell, so it may lie outside it, above it, or have
+    /// risen through the upper edge and come back down since), the exit is
+    /// `now` plus the oracle's exit from the present state, through the same
+    /// edge: only the rounding of the flight separates the two.
+    #[test]
+    fn delayed_state_matches_oracle_from_present(
+        (lo, hi, p) in cell(),
+        v_now in velocity(),
+        g in gravity(),
+        t0 in clock(),
+        tau in prop_oneof![Just(0.0), log_uniform(-6.0, 2.0)],
+    ) {
+        // The delayed state: flown back along the same parabola by tau.
+        let (r0, v0) = (fly(p, v_now, g, -tau), Vec2::new(v_now.x, v_now.y + g * tau));
+        let now = t0 + tau;
+        // The present state as the engine would fly it from the delayed one.
+        let dt = now - t0;
+        let (p1, v1) = (fly(r0, v0, g, dt), Vec2::new(v0.x, v0.y - g * dt));
+        prop_assume!(lo < p1 && p1 < hi);
+        let sc = scale(r0, lo, hi) + scale(p1, lo, hi);
+        // Away from the edges: a centre within round-off of one at `now` is
+        // in or out by round-off.
+        let margin = pos_tol(sc, v0, g, tau) * 1e3;
+        prop_assume!(
+            p1.x - lo.x > margin && hi.x - p1.x > margin
+                && p1.y - lo.y > margin && hi.y - p1.y > margin
+        );
+        prop_assume!(!ambiguous(p1, v1, g, lo, hi));
+        let (t, e) = exit_from(r0, v0, t0, g, lo, hi, now);
+        let (s_o, e_o) = oracle(p1, v1, g, lo, hi);
+        prop_assert_eq!(e, e_o, "t = {}, oracle now + {}", t, s_o);
+        prop_assert!(t >= now && !t.is_nan(), "t = {t}, now = {now}");
+        if e == CellExit::Never {
+            prop_assert_eq!(t, INF);
+            return Ok(());
+        }
+        let total = tau + s_o;
+        let tol = pos_tol(sc, v0, g, total) / exit_speed(v0, g, total, e)
+            + 16.0 * EPS * (t0.abs() + total);
+        prop_assert!(
+            (t - (now + s_o)).abs() <= tol,
+            "t = {t}, oracle {}, tol {tol}", now + s_o
+        );
     }
 }
 
@@ -250,7 +342,7 @@ fn top_row_with_infinite_ceiling_has_no_nan() {
     let (lo, hi) = (Vec2::new(0.0, 10.0), Vec2::new(1.0, INF));
     for vy in [-1e4, -1.0, 0.0, 1.0, 1e4] {
         for g in [0.0, 1e-6, 1.0] {
-            let (t, e) = time_to_cell_exit(Vec2::new(0.5, 1e6), Vec2::new(0.0, vy), g, lo, hi);
+            let (t, e) = exit_now(Vec2::new(0.5, 1e6), Vec2::new(0.0, vy), g, lo, hi);
             assert!(!t.is_nan(), "vy {vy} g {g}");
             let down = vy < 0.0 || g > 0.0;
             assert_eq!(
@@ -271,7 +363,7 @@ fn top_row_with_infinite_ceiling_has_no_nan() {
 fn infinite_floor_edge_has_no_nan() {
     let (lo, hi) = (Vec2::new(0.0, -INF), Vec2::new(1.0, 2.0));
     for vy in [-1e4, -1.0, 0.0, 1.0] {
-        let (t, e) = time_to_cell_exit(Vec2::new(0.5, 1.0), Vec2::new(0.0, vy), 1.0, lo, hi);
+        let (t, e) = exit_now(Vec2::new(0.5, 1.0), Vec2::new(0.0, vy), 1.0, lo, hi);
         assert_eq!((t, e), (INF, CellExit::Never), "vy {vy}");
     }
 }

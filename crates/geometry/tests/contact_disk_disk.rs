@@ -1,4 +1,5 @@
-//! Properties of `time_to_contact_disk_disk`.
+//! Properties of `time_to_contact_disk_disk`, and of the horizon-pruned
+//! delayed-state form the engine calls, `time_of_contact_disk_disk_before`.
 //!
 //! Geometry of the generated pairs: the relative velocity is `dv = s u`
 //! (unit `u`), the relative position `dr = -l u + p n` (`n` normal to `u`),
@@ -13,7 +14,9 @@
 mod common;
 
 use common::{EPS, SAMPLES, config, log_uniform, samples_before};
-use edisks_geometry::{Vec2, time_to_contact_disk_disk as contact};
+use edisks_geometry::{
+    Vec2, time_of_contact_disk_disk_before as contact_before, time_to_contact_disk_disk as contact,
+};
 use proptest::prelude::*;
 use std::f64::consts::TAU;
 
@@ -341,6 +344,142 @@ proptest! {
         let miss = ((pi - pj).norm() - d).abs();
         prop_assert!(miss <= tol, "absolute distance off by {miss}, tol {tol}");
         assert_no_contact_before(dr, dv, d, t)?;
+    }
+}
+
+// --- The horizon-pruned delayed-state form -----------------------------------
+
+/// A time on the engine's local clock: exactly 0 one time in four, else up
+/// to 1e3 (a rebase interval's worth).
+fn clock() -> impl Strategy<Value = f64> {
+    prop_oneof![1 => Just(0.0), 3 => log_uniform(-3.0, 3.0)]
+}
+
+/// A horizon `h` after `t0`: exactly 0, anything from 1e-9 to 1e3, or none.
+fn horizon_after() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(0.0),
+        6 => log_uniform(-9.0, 3.0),
+        1 => Just(f64::INFINITY),
+    ]
+}
+
+/// What the pruned form must answer, given the kernel's answer: `None` or
+/// exactly `t0 + kernel`, bit for bit.
+fn check_pruned(
+    dr: Vec2,
+    dv: Vec2,
+    t0: f64,
+    d: f64,
+    horizon: f64,
+) -> Result<Option<f64>, TestCaseError> {
+    let full = contact(dr, dv, d);
+    let pruned = contact_before(dr, dv, t0, d, horizon);
+    if let Some(t) = pruned {
+        prop_assert_eq!(
+            Some(t.to_bits()),
+            full.map(|dt| (t0 + dt).to_bits()),
+            "pruned answer is not t0 + kernel"
+        );
+    }
+    if full.is_none() {
+        prop_assert_eq!(pruned, None);
+    }
+    if horizon == f64::INFINITY {
+        prop_assert_eq!(pruned.map(f64::to_bits), full.map(|dt| (t0 + dt).to_bits()));
+    }
+    Ok(full)
+}
+
+proptest! {
+    #![proptest_config(config(10_000, 0xD15C_0002))]
+
+    /// Any geometry, any horizon: the answer is `None` or the kernel's,
+    /// exactly; an infinite horizon keeps everything; a contact later than
+    /// twice the horizon (with 1e-5 slack) is always dropped; and a dropped
+    /// pair does not come within `d` before the horizon (up to round-off of
+    /// the distance): the prune never loses a contact it should keep.
+    #[test]
+    fn pruned_is_kernel_or_beyond_horizon(
+        dr in (-4.0..4.0f64, -4.0..4.0f64),
+        dir in 0.0..TAU,
+        s in log_uniform(-8.0, 4.0),
+        d in 0.5..2.0f64,
+        t0 in clock(),
+        h in horizon_after(),
+    ) {
+        let dr = Vec2::new(dr.0, dr.1);
+        let dv = s * Vec2::new(dir.cos(), dir.sin());
+        let horizon = t0 + h;
+        let full = check_pruned(dr, dv, t0, d, horizon)?;
+        let pruned = contact_before(dr, dv, t0, d, horizon);
+        let hz = horizon - t0;
+        if let (Some(dt), None) = (full, pruned) {
+            prop_assert!(dt > hz, "dropped a contact at {dt} before the horizon {hz}");
+            // Nothing touches before the horizon: sampled up to it (or to
+            // the kernel's contact, beyond which it is the kernel's claim).
+            for s in samples_before(hz.min(dt), SAMPLES) {
+                let gap = distance(dr, dv, s) - d;
+                prop_assert!(gap >= -eval_tol(dr, dv, d, s), "contact at {s} < {hz}: gap {gap}");
+            }
+        }
+        if let Some(dt) = full
+            && dt > 2.00001 * hz
+        {
+            prop_assert_eq!(pruned, None, "kept a contact at {} beyond twice {}", dt, hz);
+        }
+    }
+
+    /// Well-conditioned pairs (impact parameter <= 0.9 d) with the horizon
+    /// placed around their contact, at `t0` up to 1e3: kept exactly when the
+    /// contact is at or before the horizon as the kernel sees it
+    /// (`dt <= horizon - t0`), dropped when it is later than twice that.
+    #[test]
+    fn pruned_keeps_contacts_up_to_the_horizon(
+        d in log_uniform(-2.0, 2.0),
+        beta in 0.0..=0.9f64,
+        gap_rel in log_uniform(-6.0, 2.0),
+        s in log_uniform(-3.0, 3.0),
+        phi in 0.0..TAU,
+        t0 in clock(),
+        ratio in prop_oneof![Just(1.0), Just(0.5), 0.3..3.0f64],
+    ) {
+        let (dr, dv) = pair(d, beta * d, gap_rel * d, s, phi);
+        let dt = contact(dr, dv, d).unwrap();
+        let horizon = t0 + ratio * dt;
+        let full = check_pruned(dr, dv, t0, d, horizon)?;
+        prop_assert_eq!(full, Some(dt));
+        let pruned = contact_before(dr, dv, t0, d, horizon);
+        let hz = horizon - t0;
+        if dt <= hz {
+            prop_assert_eq!(pruned.map(f64::to_bits), Some((t0 + dt).to_bits()), "dropped");
+        }
+        if dt > 2.00001 * hz {
+            prop_assert_eq!(pruned, None);
+        }
+        // The horizon at the contact's own rounded time, as the engine's
+        // best pair sets it: kept whenever the rounding did not move the
+        // horizon below the contact.
+        let at = contact_before(dr, dv, t0, d, t0 + dt);
+        if dt <= (t0 + dt) - t0 {
+            prop_assert_eq!(at, Some(t0 + dt));
+        }
+    }
+
+    /// Swapping the pair is bitwise symmetric for the pruned form too.
+    #[test]
+    fn pruned_symmetric_under_swap_bitwise(
+        dr in (-4.0..4.0f64, -4.0..4.0f64),
+        dv in (-10.0..10.0f64, -10.0..10.0f64),
+        scale in log_uniform(-8.0, 0.0),
+        d in 0.5..2.0f64,
+        t0 in clock(),
+        h in horizon_after(),
+    ) {
+        let (dr, dv) = (Vec2::new(dr.0, dr.1), Vec2::new(dv.0, dv.1) * scale);
+        let fwd = contact_before(dr, dv, t0, d, t0 + h).map(f64::to_bits);
+        let bwd = contact_before(-dr, -dv, t0, d, t0 + h).map(f64::to_bits);
+        prop_assert_eq!(fwd, bwd);
     }
 }
 
