@@ -159,17 +159,7 @@ mod tests {
     #[test]
     fn a_break_is_found_and_its_spread_grows_with_the_noise() {
         // Slopes 1, -2, 1 with breaks at 4 and 8.
-        let line = |i: usize, s: f64| {
-            let x = i as f64;
-            let y = if i <= 4 {
-                x
-            } else if i <= 8 {
-                4.0 - 2.0 * (x - 4.0)
-            } else {
-                -4.0 + (x - 8.0)
-            };
-            (x, y, s)
-        };
+        let line = |i: usize, s: f64| (i as f64, crate::phases::broken_line(i), s);
         let exact: Vec<_> = (0..13).map(|i| line(i, 0.0)).collect();
         assert_eq!(second_break(&exact), Some((8.0, 0.0)));
         let small: Vec<_> = (0..13).map(|i| line(i, 0.05)).collect();

@@ -152,6 +152,20 @@ pub fn replica_phases(g: &Group) -> Vec<Option<Phase>> {
         .collect()
 }
 
+/// A line of slopes 1, -2, 1 with breaks at x = 4 and 8, at x = `i` (the
+/// tests' known cusps).
+#[cfg(test)]
+pub(crate) fn broken_line(i: usize) -> f64 {
+    let x = i as f64;
+    if i <= 4 {
+        x
+    } else if i <= 8 {
+        4.0 - 2.0 * (x - 4.0)
+    } else {
+        -4.0 + (x - 8.0)
+    }
+}
+
 /// Classifies every group of the sweep.
 pub fn classify(data: &SweepData) -> Phases {
     let gs = &data.groups;
@@ -370,19 +384,7 @@ mod tests {
 
     #[test]
     fn cusps_of_a_broken_line_are_found() {
-        let p: Vec<(f64, f64)> = (0..12)
-            .map(|i| {
-                let x = i as f64;
-                let y = if i <= 4 {
-                    x
-                } else if i <= 8 {
-                    4.0 - 2.0 * (x - 4.0)
-                } else {
-                    -4.0 + (x - 8.0)
-                };
-                (x, y)
-            })
-            .collect();
+        let p: Vec<(f64, f64)> = (0..12).map(|i| (i as f64, broken_line(i))).collect();
         assert_eq!(cusps(&p), Some((4.0, 8.0)));
     }
 
