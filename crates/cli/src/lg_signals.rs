@@ -2,8 +2,8 @@
 //! III.H, IV.C): the C(R) rule of the phase classification, the second
 //! cusp of A_max(Λ) and of μ(Λ), the second break of the log collision
 //! rate (its two exponents, Fig. 3), and the Λ at which the hole fraction
-//! reaches 1/2 ("about half of the system ... at Λ_LG", Sec. IV.C) in each
-//! reading of the hole pattern. Each comes with an uncertainty: a cusp's is
+//! reaches 1/2 ("about half of the system ... at Λ_LG", Sec. IV.C) in the
+//! reading of the hole pattern that reads a condensed bed as hole-free. Each comes with an uncertainty: a cusp's is
 //! the spread of the break over fits of the points redrawn within their
 //! errors (a parametric bootstrap with a fixed seed, so the report is
 //! reproducible); a crossing's is the shift of the crossing when the
@@ -23,6 +23,11 @@ pub struct Signal {
     /// See `estimate`.
     pub error: f64,
 }
+
+/// The hole readings whose fraction is a Λ_LG signal: those that read the
+/// condensed phase as nearly free of holes (docs/observables.md: at
+/// Λ = 175.4, w9 0.016 against raw 0.40 and 20-τ averaging 0.47).
+const HOLE_SIGNAL_READINGS: [&str; 1] = ["w9"];
 
 /// Redraws of the points for a cusp's uncertainty.
 const DRAWS: usize = 400;
@@ -67,7 +72,11 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
             });
         }
     }
-    for (tag, _, _, _) in crate::points_data::HOLE_READINGS {
+    // Only readings that read a condensed bed as (nearly) hole-free can
+    // mark holes filling half the box: the raw rule and the time-averaged
+    // ones read 0.34-0.48 in CP already (the column mean is N_h), so their
+    // crossing of 1/2 says nothing about holes.
+    for tag in HOLE_SIGNAL_READINGS {
         if let Some((estimate, error)) =
             crossing(&series(&format!("holes_fraction_{tag}"), false), 0.5)
         {
