@@ -268,7 +268,7 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
         }
         disks.link(grid.head_mut(cell), i as u32, cell);
     }
-    let mut sys = System::assemble(
+    let sys = System::assemble(
         field,
         boundary,
         rule,
@@ -279,23 +279,7 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
         info,
         scene.collisions.restitution,
         scene.run.rebase_interval,
+        resume.as_ref(),
     );
-    match &resume {
-        Some(ck) => {
-            sys.now = ck.local_time;
-            sys.origin = ck.time_origin;
-            sys.next_rebase = ck.next_rebase;
-            sys.counters = ck.counters;
-            sys.ledger = ck.ledger;
-            sys.sampling = ck.sampling;
-            sys.collapse_window_time = ck.collapse_window_time;
-        }
-        None => {
-            let (e, p) = sys.energy_momentum_at(0.0);
-            sys.ledger.initial_energy = e;
-            sys.ledger.initial_momentum = [p.x, p.y];
-        }
-    }
-    sys.rebuild();
     Ok(Box::new(sys))
 }

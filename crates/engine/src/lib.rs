@@ -23,6 +23,7 @@ mod init;
 mod kind;
 mod lookahead;
 mod observer;
+mod predict;
 mod presets;
 mod rules;
 mod scene;
