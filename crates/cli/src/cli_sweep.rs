@@ -6,9 +6,9 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use crate::error;
+use crate::exit;
 use crate::sweep::{self, SweepOptions, SweepOutcome};
-use crate::sweep_spec::CliSweep;
+use edisks_study::sweep_spec::CliSweep;
 
 /// `edisks sweep`.
 #[derive(Debug, Args)]
@@ -67,10 +67,10 @@ pub fn sweep(a: SweepArgs) -> ExitCode {
         quiet: a.quiet,
     };
     match sweep::sweep(&cli, &opts) {
-        Ok(SweepOutcome::Done) => ExitCode::from(error::EXIT_OK),
+        Ok(SweepOutcome::Done) => ExitCode::from(exit::EXIT_OK),
         Ok(SweepOutcome::Failed(n)) => {
             eprintln!("error: {n} point(s) failed; see their run.log");
-            ExitCode::from(error::EXIT_RUNTIME)
+            ExitCode::from(exit::EXIT_RUNTIME)
         }
         Ok(SweepOutcome::Interrupted(sig)) => {
             eprintln!("interrupted: run the same sweep command again to resume");
@@ -78,7 +78,7 @@ pub fn sweep(a: SweepArgs) -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(error::exit_status(&e))
+            ExitCode::from(exit::exit_status(&e))
         }
     }
 }
@@ -144,28 +144,32 @@ pub struct PackArgs {
 
 /// Runs `edisks pack`: 0 done, 2 bad input.
 pub fn pack(a: PackArgs) -> ExitCode {
-    let full_at = match a.full_at.as_deref().map(crate::sweep_spec::parse_list) {
+    let full_at = match a
+        .full_at
+        .as_deref()
+        .map(edisks_study::sweep_spec::parse_list)
+    {
         Some(Ok(v)) => v,
-        Some(Err(e)) => return finish(Err(e)),
+        Some(Err(e)) => return finish(Err(e.into())),
         None => Vec::new(),
     };
-    let opts = crate::pack::PackOptions {
+    let opts = edisks_study::pack::PackOptions {
         max_bytes: (a.max_mb * 1e6) as u64,
         full_at,
         keep: a.keep,
     };
-    finish(crate::pack::pack(&a.sweep, &a.dest, &opts))
+    finish(edisks_study::pack::pack(&a.sweep, &a.dest, &opts).map_err(Into::into))
 }
 
 fn finish(r: anyhow::Result<String>) -> ExitCode {
     match r {
         Ok(line) => {
             println!("{line}");
-            ExitCode::from(error::EXIT_OK)
+            ExitCode::from(exit::EXIT_OK)
         }
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(error::exit_status(&e))
+            ExitCode::from(exit::exit_status(&e))
         }
     }
 }
@@ -178,7 +182,7 @@ fn command_line() -> String {
 
 /// Runs `edisks report`.
 pub fn report(a: ReportArgs) -> ExitCode {
-    let opts = crate::report::ReportOptions {
+    let opts = edisks_study::report::ReportOptions {
         markdown: a.markdown,
         figures: a.figures,
         no_figures: a.no_figures,
@@ -186,16 +190,16 @@ pub fn report(a: ReportArgs) -> ExitCode {
         command: command_line(),
         size: a.size,
     };
-    finish(crate::report::report(&a.dir, &opts))
+    finish(edisks_study::report::report(&a.dir, &opts).map_err(Into::into))
 }
 
 /// Runs `edisks plot`.
 pub fn plot(a: PlotArgs) -> ExitCode {
     finish((|| {
-        let data = crate::points_data::load(&a.dir)?;
-        let phases = crate::phases::classify(&data);
+        let data = edisks_study::points_data::load(&a.dir)?;
+        let phases = edisks_study::phases::classify(&data);
         let out = a.figures.unwrap_or_else(|| a.dir.join("figures"));
-        let figs = crate::report::draw(&data, &phases, &out, !a.no_svg)?;
+        let figs = edisks_study::report::draw(&data, &phases, &out, !a.no_svg)?;
         Ok(format!("{}: {} figures", out.display(), figs.len()))
     })())
 }

@@ -9,45 +9,20 @@
 //! sweep.csv, figures and the reproduction report, `edisks plot DIR` draws
 //! the figures only.
 
-mod checksum;
 mod cli_sweep;
-mod csv;
-mod driver;
-mod envelope;
-mod error;
-#[cfg(test)]
-mod fuzz_tests;
-mod lg_signals;
-mod locate;
-mod manifest;
-mod markdown;
-mod merge;
-mod outdir;
-mod overrides;
-mod pack;
-mod paper;
-mod phases;
-mod plot;
-mod points_data;
+mod exit;
 mod progress;
-mod report;
-mod run_file;
-mod scene_file;
-mod segmented_spectrum;
 mod signals;
-mod summary;
 mod sweep;
-mod sweep_plan;
-mod sweep_spec;
-mod table;
-mod xyz;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::driver::{Options, Outcome};
+use edisks_run::{Options, Outcome};
+
+use crate::progress::Terminal;
 
 /// Event-driven molecular dynamics of inelastic hard disks under gravity.
 /// Reduced units: disk diameter d = mass m = floor temperature kT_w = 1.
@@ -117,32 +92,33 @@ fn main() -> ExitCode {
     };
     let result = run(args);
     match result {
-        Ok(Outcome::Complete(line)) => {
-            println!("{line}");
-            ExitCode::from(error::EXIT_OK)
+        Ok(Outcome::Complete(done)) => {
+            println!("{}", done.line);
+            ExitCode::from(exit::EXIT_OK)
         }
-        Ok(Outcome::Interrupted(sig)) => ExitCode::from(signals::exit_status(sig)),
+        Ok(Outcome::Interrupted(stop)) => ExitCode::from(signals::exit_status(stop.code)),
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(error::exit_status(&e))
+            ExitCode::from(exit::exit_status(&e))
         }
     }
 }
 
 fn run(args: RunArgs) -> anyhow::Result<Outcome> {
     let opts = Options {
-        quiet: args.quiet,
         checkpoint_seconds: args.checkpoint_seconds,
         force: args.force,
     };
     if let Some(dir) = &args.resume {
-        return driver::resume(dir, &opts);
+        let mut terminal = Terminal::new(args.quiet)?;
+        return Ok(edisks_run::resume(dir, &opts, &mut terminal)?);
     }
     let path = args.scene.expect("clap requires a scene without --resume");
-    let loaded = scene_file::load(&path, &args.sets)?;
+    let loaded = edisks_run::load(&path, &args.sets)?;
     let out = args.out.unwrap_or_else(|| {
         let stem = path.file_stem().unwrap_or_default();
         PathBuf::from("runs").join(stem)
     });
-    driver::run_new(loaded, &out, &opts)
+    let mut terminal = Terminal::new(args.quiet)?;
+    Ok(edisks_run::run_new(loaded, &out, &opts, &mut terminal)?)
 }

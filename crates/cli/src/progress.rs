@@ -1,23 +1,52 @@
 //! Progress on stderr: a one-line bar redrawn a few times a second on a
 //! terminal, a plain line every few seconds otherwise, nothing with --quiet.
-//! stdout is kept for the final result line.
+//! stdout is kept for the final result line. [`Terminal`] is the run's
+//! monitor in the cli: this display, and SIGINT/SIGTERM as stop requests.
 
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
-/// Where the run stands, as the driver reports it between chunks.
-#[derive(Clone, Copy, Debug)]
-pub struct Status {
-    /// "relax" or "production".
-    pub phase: &'static str,
-    /// Events since the start of the run.
-    pub events: u64,
-    /// Disk-disk collisions since the start of the run.
-    pub collisions: u64,
-    /// Simulated time.
-    pub time: f64,
-    /// Fraction of the current phase done, in [0, 1].
-    pub fraction: f64,
+use edisks_run::{Monitor, Status, StopRequest};
+
+use crate::signals::{self, Signals};
+
+/// The cli's monitor of a run: progress on stderr, signals as stops.
+#[derive(Debug)]
+pub struct Terminal {
+    progress: Progress,
+    signals: Signals,
+}
+
+impl Terminal {
+    /// Installs the signal handlers; `quiet` silences progress and notes.
+    pub fn new(quiet: bool) -> anyhow::Result<Self> {
+        Ok(Terminal {
+            signals: Signals::install()?,
+            progress: Progress::new(quiet),
+        })
+    }
+}
+
+impl Monitor for Terminal {
+    fn note(&mut self, message: &str) {
+        self.progress.note(message);
+    }
+
+    fn update(&mut self, status: &Status) {
+        self.progress.update(status);
+    }
+
+    fn clear(&mut self) {
+        self.progress.clear();
+    }
+
+    fn stop_requested(&mut self) -> Option<StopRequest> {
+        let code = self.signals.received()?;
+        Some(StopRequest {
+            code,
+            name: signals::name(code),
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

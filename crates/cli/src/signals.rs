@@ -55,8 +55,8 @@ pub fn name(sig: i32) -> &'static str {
 /// The exit status after a clean stop on `sig`.
 pub fn exit_status(sig: i32) -> u8 {
     if sig == SIGTERM {
-        crate::error::EXIT_SIGTERM
+        crate::exit::EXIT_SIGTERM
     } else {
-        crate::error::EXIT_SIGINT
+        crate::exit::EXIT_SIGINT
     }
 }

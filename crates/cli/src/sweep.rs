@@ -25,13 +25,13 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow};
 
-use crate::error::input;
-use crate::manifest::{self, Entry, Manifest, SEED_RULE, Status};
-use crate::outdir::{CHECKPOINT, SUMMARY};
-use crate::scene_file;
+use edisks_run::outdir::CHECKPOINT;
+use edisks_run::{self as scene_file, input};
+use edisks_study::manifest::{self, Entry, Manifest, Status};
+use edisks_study::sweep_plan;
+use edisks_study::sweep_spec::{self, CliSweep};
+
 use crate::signals::Signals;
-use crate::sweep_plan::{self, Point};
-use crate::sweep_spec::{self, CliSweep, SweepSpec};
 
 /// The pid of a point's running child, in its folder.
 const PID_FILE: &str = "sweep.pid";
@@ -75,7 +75,14 @@ pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
     let dir = spec.out.clone();
     std::fs::create_dir_all(dir.join("points"))
         .map_err(|e| input(format!("{}: cannot create: {e}", dir.display())))?;
-    let manifest = plan_manifest(&spec, &dir, base_seed, &base, points)?;
+    let manifest = Manifest::plan(
+        &spec,
+        &dir,
+        base_seed,
+        base.resolved.n,
+        base.info.width,
+        points,
+    )?;
     manifest.write(&dir)?;
     manifest::write_commands(&manifest, &dir)?;
     let todo: VecDeque<usize> = manifest
@@ -157,101 +164,6 @@ pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
 /// The manifest for this sweep: the existing one's entries kept (a point is
 /// matched by name and must have the same overrides), statuses re-read
 /// from the point folders.
-fn plan_manifest(
-    spec: &SweepSpec,
-    dir: &Path,
-    base_seed: u64,
-    base: &scene_file::LoadedScene,
-    points: Vec<Point>,
-) -> Result<Manifest> {
-    let old = Manifest::read(dir)?;
-    if let Some(old) = &old {
-        if old.sweep.scene != spec.scene || old.sweep.param != spec.param {
-            return Err(input(format!(
-                "{}: holds a sweep of {} over {}, not {} over {}; use another --out",
-                dir.display(),
-                old.sweep.param,
-                old.sweep.scene.display(),
-                spec.param,
-                spec.scene.display()
-            )));
-        }
-        for p in &points {
-            if let Some(e) = old.points.iter().find(|e| e.point.name == p.name)
-                && e.point.overrides != p.overrides
-            {
-                return Err(input(format!(
-                    "{}: point {} was run with other overrides ({}); use another --out",
-                    dir.display(),
-                    p.name,
-                    e.point.overrides.join(" ")
-                )));
-            }
-        }
-    }
-    let mut entries: Vec<Entry> = Vec::new();
-    for p in points {
-        let folder = format!("points/{}", p.name);
-        let mut e = Entry {
-            point: p,
-            dir: folder,
-            status: Status::Pending,
-            exit_code: None,
-            wall_seconds: None,
-        };
-        if let Some(o) = old
-            .as_ref()
-            .and_then(|o| o.points.iter().find(|x| x.point.name == e.point.name))
-        {
-            e.exit_code = o.exit_code;
-        }
-        refresh(&mut e, dir);
-        entries.push(e);
-    }
-    // Points of an earlier, longer list stay in the record.
-    if let Some(old) = old {
-        for o in old.points {
-            if !entries.iter().any(|e| e.point.name == o.point.name) {
-                let mut o = o;
-                refresh(&mut o, dir);
-                entries.push(o);
-            }
-        }
-    }
-    Ok(Manifest {
-        program: format!("edisks {}", env!("CARGO_PKG_VERSION")),
-        sweep: spec.clone(),
-        base_seed,
-        seed_rule: SEED_RULE.to_string(),
-        cwd: std::env::current_dir()
-            .map(|p| p.display().to_string())
-            .unwrap_or_default(),
-        n: base.resolved.n,
-        width: base.info().width,
-        points: entries,
-    })
-}
-
-/// The point's status as its folder shows it.
-fn refresh(e: &mut Entry, dir: &Path) {
-    let folder = Manifest::point_dir(dir, e);
-    match read_summary(&folder) {
-        Some(s) if s["complete"] == true => {
-            e.status = Status::Done;
-            e.wall_seconds = s["wall_seconds"].as_f64();
-        }
-        _ if folder.join(CHECKPOINT).is_file() => e.status = Status::Interrupted,
-        _ if e.status == Status::Failed || e.exit_code.is_some_and(|c| c == 1 || c == 2) => {
-            e.status = Status::Failed;
-        }
-        _ => e.status = Status::Pending,
-    }
-}
-
-fn read_summary(folder: &Path) -> Option<serde_json::Value> {
-    serde_json::from_slice(&std::fs::read(folder.join(SUMMARY)).ok()?).ok()
-}
-
 struct Shared {
     manifest: Mutex<Manifest>,
     queue: Mutex<VecDeque<usize>>,
@@ -291,10 +203,10 @@ impl Shared {
         e.status = status;
         e.exit_code = code;
         if status == Status::Done {
-            e.wall_seconds = read_summary(&Manifest::point_dir(&self.dir, e))
+            e.wall_seconds = manifest::read_summary(&Manifest::point_dir(&self.dir, e))
                 .and_then(|s| s["wall_seconds"].as_f64());
         }
-        m.write(&self.dir)
+        Ok(m.write(&self.dir)?)
     }
 
     fn run_point(&self, i: usize) -> Result<()> {
@@ -303,7 +215,7 @@ impl Shared {
         std::fs::create_dir_all(&folder)
             .with_context(|| format!("creating {}", folder.display()))?;
         stop_orphan(&folder);
-        if read_summary(&folder).is_some_and(|s| s["complete"] == true) {
+        if manifest::read_summary(&folder).is_some_and(|s| s["complete"] == true) {
             // An orphan finished it meanwhile.
             return self.set_status(i, Status::Done, Some(0));
         }
@@ -344,7 +256,7 @@ impl Shared {
         ));
         let code = self.wait(&mut child)?;
         std::fs::remove_file(folder.join(PID_FILE)).ok();
-        let complete = read_summary(&folder).is_some_and(|s| s["complete"] == true);
+        let complete = manifest::read_summary(&folder).is_some_and(|s| s["complete"] == true);
         let status = match code {
             Some(0) if complete => Status::Done,
             _ if folder.join(CHECKPOINT).is_file() && !matches!(code, Some(1) | Some(2)) => {

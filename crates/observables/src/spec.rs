@@ -251,6 +251,15 @@ pub enum ObservablesError {
     },
 }
 
+impl ObservablesError {
+    /// The dotted key the error names (to point at its line).
+    pub fn key(&self) -> &str {
+        match self {
+            ObservablesError::OutOfRange { key, .. } => key,
+        }
+    }
+}
+
 fn out_of_range(key: &str, value: impl std::fmt::Display, allowed: &str) -> ObservablesError {
     ObservablesError::OutOfRange {
         key: format!("observables.{key}"),

@@ -11,28 +11,24 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Result, anyhow};
 use edisks_engine::{EngineError, Limits, Simulation, StartKind, Stop, SystemInfo};
 use edisks_observables::Observables;
 
-use crate::error::input;
+use crate::error::{Result, RunError, input, input_at};
 use crate::locate::Source;
+use crate::monitor::{Monitor, Status, StopRequest};
 use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, STATE, SUMMARY, Staging};
-use crate::progress::{Progress, Status};
 use crate::run_file::{self, Mark, Phase, RunState};
 use crate::scene_file::{self, LoadedScene, SceneFile};
-use crate::signals::Signals;
-use crate::summary::{self, Inputs};
+use crate::summary::{self, Inputs, Summary};
 
 /// Events per chunk: small enough for a responsive progress bar and Ctrl-C,
 /// large enough that the per-call cost vanishes.
 const CHUNK: u64 = 1 << 16;
 
-/// Options of `edisks run` that are not part of the scene.
+/// Options of a run that are not part of the scene.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
-    /// No progress lines (the result line still goes to stdout).
-    pub quiet: bool,
     /// Checkpoint interval in wall seconds (overrides the scene's).
     pub checkpoint_seconds: Option<f64>,
     /// Start afresh over an unfinished run.
@@ -42,16 +38,30 @@ pub struct Options {
 /// How a run ended.
 #[derive(Debug)]
 pub enum Outcome {
-    /// Finished: the one-line result for stdout.
-    Complete(String),
-    /// Stopped by a signal after writing a checkpoint.
-    Interrupted(i32),
+    /// Finished, with everything written.
+    Complete(Box<Finished>),
+    /// Stopped on request after writing a checkpoint.
+    Interrupted(StopRequest),
+}
+
+/// A finished run.
+#[derive(Debug)]
+pub struct Finished {
+    /// The one-line result (the cli prints it on stdout).
+    pub line: String,
+    /// What summary.json holds.
+    pub summary: Summary,
 }
 
 type Sim = Box<dyn Simulation<Observables>>;
 
 /// Runs a scene from its start into `dir`.
-pub fn run_new(loaded: LoadedScene, dir: &Path, opts: &Options) -> Result<Outcome> {
+pub fn run_new(
+    loaded: LoadedScene,
+    dir: &Path,
+    opts: &Options,
+    monitor: &mut dyn Monitor,
+) -> Result<Outcome> {
     check_interval(opts.checkpoint_seconds)?;
     // Read the start state before touching the output folder: a bad state
     // file is bad input, and leaves nothing behind.
@@ -66,11 +76,9 @@ pub fn run_new(loaded: LoadedScene, dir: &Path, opts: &Options) -> Result<Outcom
         }
         _ => None,
     };
-    let observables = Observables::new(&loaded.file.observables, &loaded.info())
-        .map_err(|e| input(format!("{}: {e}", loaded.at("observables"))))?;
-    let signals = Signals::install()?;
-    let mut progress = Progress::new(opts.quiet);
-    progress.note(&format!(
+    let observables = Observables::new(&loaded.file.observables, &loaded.info)
+        .map_err(|e| input_at(e.key(), format!("{}: {e}", loaded.at("observables"))))?;
+    monitor.note(&format!(
         "edisks {}: {} disks, {} -> {}",
         env!("CARGO_PKG_VERSION"),
         loaded.resolved.n,
@@ -89,7 +97,7 @@ pub fn run_new(loaded: LoadedScene, dir: &Path, opts: &Options) -> Result<Outcom
         scene: loaded.file.clone(),
         scene_path: loaded.source.label.clone(),
         overrides: loaded.overrides.iter().map(|o| o.display()).collect(),
-        info: loaded.info(),
+        info: loaded.info,
         phase: Phase::Relax,
         production_start: None,
         wall_before: 0.0,
@@ -99,15 +107,14 @@ pub fn run_new(loaded: LoadedScene, dir: &Path, opts: &Options) -> Result<Outcom
             .checkpoint_seconds
             .or(loaded.file.run.checkpoint_seconds),
         dir: dir.to_path_buf(),
-        progress,
-        signals,
+        monitor,
         warned: false,
     };
     driver.go()
 }
 
 /// Continues the run in `dir` from its checkpoint.
-pub fn resume(dir: &Path, opts: &Options) -> Result<Outcome> {
+pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<Outcome> {
     check_interval(opts.checkpoint_seconds)?;
     let path = dir.join(CHECKPOINT);
     if !path.is_file() {
@@ -129,9 +136,7 @@ pub fn resume(dir: &Path, opts: &Options) -> Result<Outcome> {
         Path::new(&state.scene_path),
     )?;
     outdir::ensure_writable(dir)?;
-    let signals = Signals::install()?;
-    let mut progress = Progress::new(opts.quiet);
-    progress.note(&format!(
+    monitor.note(&format!(
         "edisks {}: resuming {} in phase {} at t = {}",
         env!("CARGO_PKG_VERSION"),
         dir.display(),
@@ -145,7 +150,7 @@ pub fn resume(dir: &Path, opts: &Options) -> Result<Outcome> {
         scene: state.scene,
         scene_path: state.scene_path,
         overrides: state.overrides,
-        info: loaded.info(),
+        info: loaded.info,
         phase: state.phase,
         production_start: state.production_start,
         wall_before: state.wall_seconds,
@@ -153,8 +158,7 @@ pub fn resume(dir: &Path, opts: &Options) -> Result<Outcome> {
         session_start: Instant::now(),
         checkpoint_seconds: opts.checkpoint_seconds.or(state.checkpoint_seconds),
         dir: dir.to_path_buf(),
-        progress,
-        signals,
+        monitor,
         warned: false,
     };
     driver.go()
@@ -170,9 +174,9 @@ fn check_interval(s: Option<f64>) -> Result<()> {
 }
 
 /// Bad input found by the engine is exit 2; a failure of the run is exit 1.
-fn engine_error(e: EngineError, loaded: &LoadedScene, state_at: Option<&str>) -> anyhow::Error {
+fn engine_error(e: EngineError, loaded: &LoadedScene, state_at: Option<&str>) -> RunError {
     match e {
-        EngineError::Scene(se) => input(format!("{}: {se}", loaded.at(se.key()))),
+        EngineError::Scene(se) => input_at(se.key(), format!("{}: {se}", loaded.at(se.key()))),
         EngineError::State(m) if state_at.is_some() => {
             input(format!("{}: state: {m}", state_at.unwrap_or_default()))
         }
@@ -182,13 +186,16 @@ fn engine_error(e: EngineError, loaded: &LoadedScene, state_at: Option<&str>) ->
                 .into_iter()
                 .find(|k| loaded.source.line_of(k).is_some())
                 .unwrap_or("box");
-            input(format!("{}: initial configuration: {m}", loaded.at(key)))
+            input_at(
+                key,
+                format!("{}: initial configuration: {m}", loaded.at(key)),
+            )
         }
-        other => anyhow!(other),
+        other => RunError::Engine(other),
     }
 }
 
-struct Driver {
+struct Driver<'m> {
     sim: Sim,
     scene: SceneFile,
     scene_path: String,
@@ -201,12 +208,11 @@ struct Driver {
     session_start: Instant,
     checkpoint_seconds: Option<f64>,
     dir: PathBuf,
-    progress: Progress,
-    signals: Signals,
+    monitor: &'m mut dyn Monitor,
     warned: bool,
 }
 
-impl Driver {
+impl Driver<'_> {
     fn go(mut self) -> Result<Outcome> {
         let mut last_checkpoint = Instant::now();
         loop {
@@ -234,9 +240,9 @@ impl Driver {
                 Phase::Done => break,
             }
             let status = self.status();
-            self.progress.update(&status);
-            if let Some(sig) = self.signals.received() {
-                return self.interrupt(sig);
+            self.monitor.update(&status);
+            if let Some(stop) = self.monitor.stop_requested() {
+                return self.interrupt(stop);
             }
             if self
                 .checkpoint_seconds
@@ -256,13 +262,13 @@ impl Driver {
             until_time,
             until_collisions,
         };
-        self.sim.advance(limits).map_err(|e| {
-            self.progress.clear();
-            anyhow!(
-                "{e} (in the {} phase; the last checkpoint, if any, is in {})",
-                self.phase.name(),
-                self.dir.display()
-            )
+        self.sim.advance(limits).map_err(|error| {
+            self.monitor.clear();
+            RunError::Failed {
+                error,
+                phase: self.phase.name(),
+                dir: self.dir.clone(),
+            }
         })
     }
 
@@ -359,13 +365,15 @@ impl Driver {
     fn write_checkpoint(&mut self) -> Result<bool> {
         match run_file::encode_run(&self.run_state()) {
             Ok(bytes) => {
-                run_file::write(&self.dir.join(CHECKPOINT), &bytes)?;
+                let path = self.dir.join(CHECKPOINT);
+                run_file::write(&path, &bytes)?;
+                self.monitor.checkpoint_written(&path);
                 Ok(true)
             }
             Err(e) => {
                 if !self.warned {
                     self.warned = true;
-                    self.progress.note(&format!(
+                    self.monitor.note(&format!(
                         "warning: no checkpoint written, the run cannot be resumed: {e:#}"
                     ));
                 }
@@ -374,9 +382,9 @@ impl Driver {
         }
     }
 
-    fn summary(&self, complete: bool, files: Vec<String>) -> Result<Vec<u8>> {
+    fn summary(&self, complete: bool, files: Vec<String>) -> Summary {
         let obs = self.sim.observer();
-        let s = summary::summarise(Inputs {
+        summary::summarise(Inputs {
             complete,
             phase: self.phase,
             scene_file: &self.scene_path,
@@ -392,39 +400,36 @@ impl Driver {
             estimates: obs.estimates(),
             audit: self.sim.audit(),
             files,
-        });
-        let mut bytes = serde_json::to_vec_pretty(&s)?;
-        bytes.push(b'\n');
-        Ok(bytes)
+        })
     }
 
-    fn interrupt(mut self, sig: i32) -> Result<Outcome> {
+    fn interrupt(mut self, stop: StopRequest) -> Result<Outcome> {
         let saved = self.write_checkpoint()?;
         let files = if saved {
             vec![CHECKPOINT.to_string()]
         } else {
             Vec::new()
         };
-        let bytes = self.summary(false, files)?;
-        run_file::write(&self.dir.join(SUMMARY), &bytes)?;
-        self.progress.clear();
+        let summary = self.summary(false, files);
+        summary::write(&summary, &self.dir.join(SUMMARY))?;
+        self.monitor.clear();
         if !saved {
-            self.progress
+            self.monitor
                 .note("interrupted: the state could not be saved; the run cannot be resumed");
         } else {
-            self.progress.note(&format!(
+            self.monitor.note(&format!(
                 "interrupted by {} in the {} phase at t = {}: checkpoint written; continue with\n  edisks run --resume {}",
-                crate::signals::name(sig),
+                stop.name,
                 self.phase.name(),
                 self.sim.time(),
                 self.dir.display()
             ));
         }
-        Ok(Outcome::Interrupted(sig))
+        Ok(Outcome::Interrupted(stop))
     }
 
     fn finish(mut self) -> Result<Outcome> {
-        self.progress.clear();
+        self.monitor.clear();
         let mut staging = Staging::new(&self.dir);
         for table in self.sim.observer().tables() {
             let name = crate::csv::file_name(&table.name);
@@ -439,7 +444,7 @@ impl Driver {
         match run_file::encode_state(&self.sim.checkpoint()) {
             Ok(bytes) => staging.write(STATE, &bytes)?,
             Err(e) => self
-                .progress
+                .monitor
                 .note(&format!("warning: {STATE} not written: {e:#}")),
         }
         let saved = self.write_checkpoint()?;
@@ -448,13 +453,13 @@ impl Driver {
             files.push(CHECKPOINT.to_string());
         }
         staging.commit()?;
-        let bytes = self.summary(true, files)?;
-        run_file::write(&self.dir.join(SUMMARY), &bytes)?;
+        let summary = self.summary(true, files);
+        summary::write(&summary, &self.dir.join(SUMMARY))?;
         let c = self.sim.counters();
         let start = self.production_start.map_or(0, |m| m.counters.collisions);
         let prod = c.collisions - start;
         let wall = self.wall_seconds();
-        Ok(Outcome::Complete(format!(
+        let line = format!(
             "{}: {} disks, {} collisions ({:.4} per disk) over t = {} in {:.1} s; results in {}",
             self.scene_path,
             self.info.n,
@@ -463,6 +468,7 @@ impl Driver {
             self.sim.time() - self.production_start.map_or(0.0, |m| m.time),
             wall,
             self.dir.join(SUMMARY).display()
-        )))
+        );
+        Ok(Outcome::Complete(Box::new(Finished { line, summary })))
     }
 }

@@ -11,13 +11,12 @@ use std::fs::File;
 use std::io::Write;
 use std::path::Path;
 
-use anyhow::{Context, Result};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
 use crate::checksum::fnv1a64;
-use crate::error::input;
+use crate::error::{Result, RunError, input};
 
 /// Version of the envelope and of the payloads the cli defines.
 pub const VERSION: u32 = 1;
@@ -30,11 +29,16 @@ fn checksum_of(canonical: &str) -> String {
 /// the payload reads back (a non-finite float becomes `null` in JSON and
 /// would make the file unreadable): `Err` carries the reason.
 pub fn encode<T: Serialize + DeserializeOwned>(format: &str, payload: &T) -> Result<Vec<u8>> {
-    let value = serde_json::to_value(payload).context("serialising the payload")?;
+    let value = serde_json::to_value(payload).map_err(|source| RunError::Json {
+        what: "serialising the payload".into(),
+        source,
+    })?;
     let canonical = serde_json::to_string(&value)?;
     let checksum = checksum_of(&canonical);
-    serde_json::from_value::<T>(value)
-        .context("the state does not survive JSON (a non-finite number?)")?;
+    serde_json::from_value::<T>(value).map_err(|source| RunError::Json {
+        what: "the state does not survive JSON (a non-finite number?)".into(),
+        source,
+    })?;
     let head = serde_json::json!({ "format": format, "version": VERSION, "checksum": checksum });
     let head = serde_json::to_string(&head)?;
     // `head` is `{...}`: splice the payload in as its last member.
@@ -127,7 +131,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         }
         Ok(())
     };
-    write().with_context(|| format!("writing {}", path.display()))
+    write().map_err(|e| RunError::io(format!("writing {}", path.display()), e))
 }
 
 /// `name.tmp` beside `path`.
@@ -177,7 +181,7 @@ mod tests {
         assert!(e.to_string().contains("expected \"u\""), "{e}");
         for e in [corrupt.as_bytes(), &bytes[..10]] {
             let err = decode::<P>(e, "f", "t").unwrap_err();
-            assert_eq!(crate::error::exit_status(&err), 2);
+            assert!(err.is_input(), "{err}");
         }
     }
 

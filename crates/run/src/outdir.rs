@@ -4,10 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-
 use crate::envelope::{tmp_path, write_atomic};
-use crate::error::input;
+use crate::error::{Result, RunError, input};
 
 /// The checkpoint of a run.
 pub const CHECKPOINT: &str = "checkpoint.json";
@@ -120,7 +118,7 @@ impl Staging {
         for name in &self.staged {
             let path = self.dir.join(name);
             std::fs::rename(tmp_path(&path), &path)
-                .map_err(|e| anyhow::anyhow!("renaming {}: {e}", path.display()))?;
+                .map_err(|e| RunError::io(format!("renaming {}", path.display()), e))?;
         }
         Ok(())
     }

@@ -1,10 +1,9 @@
 //! `--set key=value` overrides, applied to the parsed scene table before it
 //! is deserialised, so that an override is checked exactly like a file key.
 
-use anyhow::Result;
 use toml::{Table, Value};
 
-use crate::error::input;
+use crate::error::{Result, input};
 
 /// One `--set dotted.key=value`.
 #[derive(Clone, Debug, PartialEq)]

@@ -4,13 +4,12 @@
 
 use std::path::Path;
 
-use anyhow::Result;
 use edisks_engine::{Checkpoint, Counters, Ledger};
 use edisks_observables::Observables;
 use serde::{Deserialize, Serialize};
 
 use crate::envelope::{self, decode, decode_value, encode};
-use crate::error::input;
+use crate::error::{Result, input};
 use crate::scene_file::SceneFile;
 
 /// Format tag of DIR/checkpoint.json.

@@ -4,16 +4,15 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
 use edisks_engine::{
     BoxKind, BoxSpec, CollisionSpec, GravitySpec, Resolved, RunSpec, Scene, SceneError, StartSpec,
     SystemInfo,
 };
-use edisks_observables::{Observables, ObservablesSpec};
+use edisks_observables::ObservablesSpec;
 use serde::{Deserialize, Serialize};
 use toml::{Table, Value};
 
-use crate::error::input;
+use crate::error::{Result, input, input_at};
 use crate::locate::Source;
 use crate::overrides::Override;
 
@@ -63,6 +62,8 @@ pub struct LoadedScene {
     pub scene: Scene,
     /// The geometry it resolves to.
     pub resolved: Resolved,
+    /// The facts observers need, as the engine will report them.
+    pub info: SystemInfo,
     /// The source text, for pointing at lines.
     pub source: Source,
     /// The overrides applied.
@@ -83,11 +84,6 @@ impl LoadedScene {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default()
-    }
-
-    /// The facts observers need, as the engine will report them.
-    pub fn info(&self) -> SystemInfo {
-        system_info(&self.scene, &self.resolved)
     }
 }
 
@@ -155,29 +151,27 @@ pub fn validate(
     let at = |key: &str| locate(&source, &overrides, key);
     let resolved = scene
         .resolve()
-        .map_err(|e: SceneError| input(format!("{}: {e}", at(e.key()))))?;
+        .map_err(|e: SceneError| input_at(e.key(), format!("{}: {e}", at(e.key()))))?;
     let run = &file.run;
     if run.production_collisions_per_particle.is_none() && run.production_time.is_none() {
-        return Err(input(format!(
-            "{}: missing key run.production_collisions_per_particle or run.production_time \
+        return Err(input_at(
+            "run",
+            format!(
+                "{}: missing key run.production_collisions_per_particle or run.production_time \
              (the length of the measured part of the run)",
-            at("run")
-        )));
+                at("run")
+            ),
+        ));
     }
-    if let Err(e) = Observables::new(&file.observables, &system_info(&scene, &resolved)) {
-        // The message starts with the dotted key it names.
-        let msg = e.to_string();
-        let key = msg
-            .split_whitespace()
-            .next()
-            .filter(|k| k.starts_with("observables"))
-            .unwrap_or("observables");
-        return Err(input(format!("{}: {msg}", at(key))));
-    }
+    let info = system_info(&scene, &resolved);
+    file.observables
+        .validate(&info)
+        .map_err(|e| input_at(e.key(), format!("{}: {e}", at(e.key()))))?;
     Ok(LoadedScene {
         file,
         scene,
         resolved,
+        info,
         source,
         overrides,
         path: path.to_path_buf(),
@@ -196,7 +190,7 @@ fn deserialize(table: &Table, source: &Source, overrides: &[Override]) -> Result
         if key.is_empty() {
             input(format!("{at}: {message}"))
         } else {
-            input(format!("{at}: {key}: {message}"))
+            input_at(&key, format!("{at}: {key}: {message}"))
         }
     })?;
     // serde ignores extra keys in some places despite deny_unknown_fields
@@ -207,9 +201,10 @@ fn deserialize(table: &Table, source: &Source, overrides: &[Override]) -> Result
         && let Some(key) = first_ignored_key(table, &echo, "")
     {
         let at = locate(source, overrides, &key);
-        return Err(input(format!(
-            "{at}: {key}: unknown key (not used by this scene)"
-        )));
+        return Err(input_at(
+            &key,
+            format!("{at}: {key}: unknown key (not used by this scene)"),
+        ));
     }
     Ok(file)
 }
@@ -286,7 +281,7 @@ mod tests {
 
     fn msg(r: Result<LoadedScene>) -> String {
         let e = r.unwrap_err();
-        assert_eq!(crate::error::exit_status(&e), 2, "{e}");
+        assert!(e.is_input(), "{e}");
         e.to_string()
     }
 

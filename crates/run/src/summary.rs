@@ -2,12 +2,14 @@
 //! `pd.json_normalize(json.load(f))`), with errors, totals and provenance.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use edisks_engine::{Audit, Counters, Ledger};
 use edisks_observables::Estimate;
 use serde::Serialize;
 
-use crate::run_file::{Mark, Phase};
+use crate::error::Result;
+use crate::run_file::{self, Mark, Phase};
 use crate::scene_file::SceneFile;
 
 /// Estimates that get a plain top-level key (value) and an `errors` entry.
@@ -170,6 +172,13 @@ pub struct Inputs<'a> {
     pub audit: Audit,
     /// Files written.
     pub files: Vec<String>,
+}
+
+/// Writes `summary` to `path` atomically: pretty JSON and a final newline.
+pub fn write(summary: &Summary, path: &Path) -> Result<()> {
+    let mut bytes = serde_json::to_vec_pretty(summary)?;
+    bytes.push(b'\n');
+    run_file::write(path, &bytes)
 }
 
 fn finite(x: f64) -> Option<f64> {

@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
-use crate::envelope::write_atomic;
-use crate::error::input;
+use edisks_run::envelope::write_atomic;
+
+use crate::error::{Result, StudyError, input};
 use crate::sweep_plan::Point;
 use crate::sweep_spec::SweepSpec;
 
@@ -74,13 +74,94 @@ pub struct Manifest {
 pub const SEED_RULE: &str = "seed = splitmix64(base_seed ^ splitmix64(index * 2^20 + replica)) & (2^53 - 1); index = position of the value in the list, replica from 0";
 
 impl Manifest {
+    /// The manifest of a sweep about to run in `dir`: its `points`, each
+    /// with the status its folder shows, merged with the manifest already
+    /// there (refused if that one is another sweep, or ran a point with
+    /// other overrides). `n` and `width` are the base scene's.
+    pub fn plan(
+        spec: &SweepSpec,
+        dir: &Path,
+        base_seed: u64,
+        n: usize,
+        width: f64,
+        points: Vec<Point>,
+    ) -> Result<Manifest> {
+        let old = Manifest::read(dir)?;
+        if let Some(old) = &old {
+            if old.sweep.scene != spec.scene || old.sweep.param != spec.param {
+                return Err(input(format!(
+                    "{}: holds a sweep of {} over {}, not {} over {}; use another --out",
+                    dir.display(),
+                    old.sweep.param,
+                    old.sweep.scene.display(),
+                    spec.param,
+                    spec.scene.display()
+                )));
+            }
+            for p in &points {
+                if let Some(e) = old.points.iter().find(|e| e.point.name == p.name)
+                    && e.point.overrides != p.overrides
+                {
+                    return Err(input(format!(
+                        "{}: point {} was run with other overrides ({}); use another --out",
+                        dir.display(),
+                        p.name,
+                        e.point.overrides.join(" ")
+                    )));
+                }
+            }
+        }
+        let mut entries: Vec<Entry> = Vec::new();
+        for p in points {
+            let folder = format!("points/{}", p.name);
+            let mut e = Entry {
+                point: p,
+                dir: folder,
+                status: Status::Pending,
+                exit_code: None,
+                wall_seconds: None,
+            };
+            if let Some(o) = old
+                .as_ref()
+                .and_then(|o| o.points.iter().find(|x| x.point.name == e.point.name))
+            {
+                e.exit_code = o.exit_code;
+            }
+            refresh(&mut e, dir);
+            entries.push(e);
+        }
+        // Points of an earlier, longer list stay in the record.
+        if let Some(old) = old {
+            for o in old.points {
+                if !entries.iter().any(|e| e.point.name == o.point.name) {
+                    let mut o = o;
+                    refresh(&mut o, dir);
+                    entries.push(o);
+                }
+            }
+        }
+        Ok(Manifest {
+            program: format!("edisks {}", env!("CARGO_PKG_VERSION")),
+            sweep: spec.clone(),
+            base_seed,
+            seed_rule: SEED_RULE.to_string(),
+            cwd: std::env::current_dir()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
+            n,
+            width,
+            points: entries,
+        })
+    }
+
     /// Reads DIR/manifest.json, if there is one.
     pub fn read(dir: &Path) -> Result<Option<Manifest>> {
         let path = dir.join(MANIFEST);
         if !path.is_file() {
             return Ok(None);
         }
-        let bytes = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        let bytes = std::fs::read(&path)
+            .map_err(|e| StudyError::io(format!("reading {}", path.display()), e))?;
         let m = serde_json::from_slice(&bytes)
             .map_err(|e| input(format!("{}: not a sweep manifest: {e}", path.display())))?;
         Ok(Some(m))
@@ -90,7 +171,7 @@ impl Manifest {
     pub fn write(&self, dir: &Path) -> Result<()> {
         let mut bytes = serde_json::to_vec_pretty(self)?;
         bytes.push(b'\n');
-        write_atomic(&dir.join(MANIFEST), &bytes)
+        Ok(write_atomic(&dir.join(MANIFEST), &bytes)?)
     }
 
     /// The point folder of `e`.
@@ -129,6 +210,29 @@ pub fn run_args(m: &Manifest, sweep_dir: &Path, e: &Entry) -> Vec<String> {
     a
 }
 
+/// The point's status as its folder shows it.
+pub fn refresh(e: &mut Entry, dir: &Path) {
+    let folder = Manifest::point_dir(dir, e);
+    match read_summary(&folder) {
+        Some(s) if s["complete"] == true => {
+            e.status = Status::Done;
+            e.wall_seconds = s["wall_seconds"].as_f64();
+        }
+        _ if folder.join(edisks_run::outdir::CHECKPOINT).is_file() => {
+            e.status = Status::Interrupted
+        }
+        _ if e.status == Status::Failed || e.exit_code.is_some_and(|c| c == 1 || c == 2) => {
+            e.status = Status::Failed;
+        }
+        _ => e.status = Status::Pending,
+    }
+}
+
+/// A point folder's summary.json, if it reads.
+pub fn read_summary(folder: &Path) -> Option<serde_json::Value> {
+    serde_json::from_slice(&std::fs::read(folder.join(edisks_run::outdir::SUMMARY)).ok()?).ok()
+}
+
 /// DIR/commands.txt: one line per point, runnable from `m.cwd`; a line
 /// re-run after an interruption should be `edisks run --resume <folder>`,
 /// which the comment header says.
@@ -148,7 +252,7 @@ pub fn write_commands(m: &Manifest, sweep_dir: &Path) -> Result<()> {
         text.push_str(&line.join(" "));
         text.push('\n');
     }
-    write_atomic(&sweep_dir.join(COMMANDS), text.as_bytes())
+    Ok(write_atomic(&sweep_dir.join(COMMANDS), text.as_bytes())?)
 }
 
 #[cfg(test)]

@@ -21,11 +21,11 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
 use serde::Serialize;
 
-use crate::envelope::write_atomic;
-use crate::error::input;
+use edisks_run::envelope::write_atomic;
+
+use crate::error::{Result, StudyError, input};
 use crate::manifest::Manifest;
 use crate::sweep_plan::same;
 
@@ -100,7 +100,8 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
             sweep.display()
         ))
     })?;
-    std::fs::create_dir_all(dest).with_context(|| format!("creating {}", dest.display()))?;
+    std::fs::create_dir_all(dest)
+        .map_err(|e| StudyError::io(format!("creating {}", dest.display()), e))?;
     let mut record = PackRecord {
         max_bytes: opts.max_bytes,
         full_at: opts.full_at.clone(),
@@ -120,11 +121,12 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
             continue;
         }
         let full = opts.full_at.iter().any(|&v| same(v, e.point.value));
-        std::fs::create_dir_all(&to).with_context(|| format!("creating {}", to.display()))?;
+        std::fs::create_dir_all(&to)
+            .map_err(|e| StudyError::io(format!("creating {}", to.display()), e))?;
         for file in tables(&from)? {
             let src = from.join(&file);
-            let bytes =
-                std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
+            let bytes = std::fs::read(&src)
+                .map_err(|e| StudyError::io(format!("reading {}", src.display()), e))?;
             if bytes.len() as u64 <= COMPRESS_ABOVE {
                 write_atomic(&to.join(&file), &bytes)?;
                 continue;
@@ -142,7 +144,9 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
             write_atomic(&to.join(format!("{file}.gz")), &gz)?;
         }
         // The summary last: a packed point is complete once it is there.
-        let summary = std::fs::read(from.join("summary.json"))?;
+        let from_summary = from.join("summary.json");
+        let summary = std::fs::read(&from_summary)
+            .map_err(|e| StudyError::io(format!("reading {}", from_summary.display()), e))?;
         write_atomic(&to.join("summary.json"), &summary)?;
         if let Some(t) = modified(&from.join("summary.json")) {
             record.finished_at.insert(e.dir.clone(), t);
@@ -183,7 +187,7 @@ fn finished(dir: &Path) -> bool {
 /// The CSV tables of a run folder, by name.
 fn tables(dir: &Path) -> Result<Vec<String>> {
     let mut out: Vec<String> = std::fs::read_dir(dir)
-        .with_context(|| format!("reading {}", dir.display()))?
+        .map_err(|e| StudyError::io(format!("reading {}", dir.display()), e))?
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".csv"))
@@ -194,8 +198,9 @@ fn tables(dir: &Path) -> Result<Vec<String>> {
 
 fn gzip(bytes: &[u8]) -> Result<Vec<u8>> {
     let mut enc = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-    enc.write_all(bytes)?;
-    Ok(enc.finish()?)
+    let fail = |e| StudyError::io("compressing a table", e);
+    enc.write_all(bytes).map_err(fail)?;
+    enc.finish().map_err(fail)
 }
 
 /// Seconds since the Unix epoch at which `path` was last written.
@@ -259,16 +264,20 @@ pub fn table_path(path: &Path) -> Option<PathBuf> {
 
 /// The text of a table at `path`, or of its `.gz` beside it.
 pub fn read_table_text(path: &Path) -> Result<String> {
-    let found =
-        table_path(path).ok_or_else(|| anyhow::anyhow!("reading {}: not found", path.display()))?;
-    let bytes = std::fs::read(&found).with_context(|| format!("reading {}", found.display()))?;
+    let found = table_path(path)
+        .ok_or_else(|| StudyError::data(format!("reading {}: not found", path.display())))?;
+    let bytes = std::fs::read(&found)
+        .map_err(|e| StudyError::io(format!("reading {}", found.display()), e))?;
     if found.extension().is_some_and(|e| e == "gz") {
         let mut text = String::new();
         std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(&bytes[..]), &mut text)
-            .with_context(|| format!("decompressing {}", found.display()))?;
+            .map_err(|e| StudyError::io(format!("decompressing {}", found.display()), e))?;
         Ok(text)
     } else {
-        String::from_utf8(bytes).with_context(|| format!("reading {}", found.display()))
+        String::from_utf8(bytes).map_err(|e| StudyError::Data {
+            what: format!("reading {}", found.display()),
+            source: Some(Box::new(StudyError::data(e.to_string()))),
+        })
     }
 }
 

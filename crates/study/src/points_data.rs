@@ -5,10 +5,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
 use serde_json::Value;
 
-use crate::error::input;
+use crate::error::{Result, input};
 use crate::manifest::{Entry, Manifest};
 use crate::merge::{Merged, merge};
 use crate::paper;

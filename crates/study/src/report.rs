@@ -7,9 +7,9 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use edisks_run::envelope::write_atomic;
 
-use crate::envelope::write_atomic;
+use crate::error::{Result, StudyError};
 use crate::phases::{self, Phases};
 use crate::plot::{Figure, figures};
 use crate::points_data::{self, SweepData};
@@ -67,7 +67,8 @@ pub fn report(dir: &Path, opts: &ReportOptions) -> Result<String> {
             &opts.command,
         );
         if let Some(parent) = md.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent)?;
+            std::fs::create_dir_all(parent)
+                .map_err(|e| StudyError::io(format!("creating {}", parent.display()), e))?;
         }
         write_atomic(md, text.as_bytes())?;
     }

@@ -4,10 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use crate::error::{Result, StudyError, input};
 use serde::{Deserialize, Serialize};
-
-use crate::error::input;
 
 /// Overrides that apply only to the points with some of the values
 /// (e.g. the surface measurement only in the condensed phase).
@@ -205,8 +203,8 @@ fn check(spec: &SweepSpec) -> Result<()> {
 }
 
 fn from_file(path: &Path) -> Result<SweepSpec> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| StudyError::io(format!("reading {}", path.display()), e))?;
     let file: SweepFile =
         toml::from_str(&text).map_err(|e| input(format!("{}: {e}", path.display())))?;
     let t = file.sweep;

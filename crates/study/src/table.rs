@@ -1,9 +1,8 @@
 //! Reading the CSV tables the runs write (header line, numbers, `NaN`):
 //! columns by name, everything as f64.
 
+use crate::error::{Result, StudyError};
 use std::path::Path;
-
-use anyhow::{Context, Result, anyhow};
 
 /// A numeric table.
 #[derive(Clone, Debug, Default)]
@@ -19,7 +18,7 @@ impl Table {
     /// [`crate::pack`]).
     pub fn read(path: &Path) -> Result<Table> {
         let text = crate::pack::read_table_text(path)?;
-        Table::parse(&text).with_context(|| format!("parsing {}", path.display()))
+        Table::parse(&text).map_err(|e| e.context(format!("parsing {}", path.display())))
     }
 
     /// Reads `path` if it exists.
@@ -34,7 +33,7 @@ impl Table {
             .filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
         let header: Vec<String> = lines
             .next()
-            .ok_or_else(|| anyhow!("empty table"))?
+            .ok_or_else(|| StudyError::data("empty table"))?
             .split(',')
             .map(|s| s.trim().to_string())
             .collect();

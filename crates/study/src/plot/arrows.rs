@@ -2,12 +2,12 @@
 //! initial centre to where it went, dark for rightward motion (the paper's
 //! convention), light for leftward, at equal aspect ratio.
 
-use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::xy::tick;
 use super::{pe, style, title_style};
+use crate::error::Result;
 
 /// A displacement field.
 #[derive(Clone, Debug, Default)]

@@ -4,12 +4,12 @@
 //! are not dropped: a strip above the bed shows them all, with its own,
 //! compressed y axis (a broken axis).
 
-use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::xy::tick;
 use super::{pe, style, title_style};
+use crate::error::Result;
 
 /// A snapshot.
 #[derive(Clone, Debug, Default)]

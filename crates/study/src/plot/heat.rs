@@ -4,12 +4,12 @@
 //! one rectangle, which keeps the SVG small (a binary hole pattern becomes
 //! a few thousand rectangles instead of half a million).
 
-use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::xy::tick;
 use super::{pe, style, title_style};
+use crate::error::Result;
 
 /// A field `values[row * nx + col]`, row = time index.
 #[derive(Clone, Debug, Default)]

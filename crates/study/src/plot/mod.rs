@@ -14,7 +14,7 @@ mod xy;
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, anyhow};
+use crate::error::{Result, StudyError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -55,8 +55,8 @@ pub struct Figure {
 }
 
 /// Turns a plotters error into ours.
-pub fn pe<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("drawing: {e:?}")
+pub fn pe<E: std::fmt::Debug>(e: E) -> StudyError {
+    StudyError::Draw(format!("{e:?}"))
 }
 
 impl Figure {
@@ -88,7 +88,8 @@ impl Figure {
     /// Writes `dir/<name>.png` and, if `svg`, `dir/<name>.svg`.
     pub fn save(&self, dir: &Path, svg: bool) -> Result<Vec<PathBuf>> {
         style::init();
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| StudyError::io(format!("creating {}", dir.display()), e))?;
         let size = self.size();
         let png = dir.join(format!("{}.png", self.name));
         {

@@ -1,11 +1,11 @@
 //! Curves and points with error bars, linear or logarithmic axes, a legend.
 
-use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 
 use super::{pe, style, title_style};
+use crate::error::Result;
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
