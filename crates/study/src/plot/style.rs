@@ -1,5 +1,5 @@
 //! Fonts, sizes and colours shared by every figure. The font is DejaVu Sans,
-//! embedded (crates/cli/assets, with its licence), so figures look the same
+//! embedded (crates/study/assets, with its licence), so figures look the same
 //! on any machine and need no system fonts.
 
 use std::sync::Once;
