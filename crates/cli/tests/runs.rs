@@ -106,7 +106,7 @@ fn a_run_writes_summary_tables_snapshot_and_state() {
     let xyz = std::fs::read_to_string(o.join("final.xyz")).unwrap();
     let lines: Vec<&str> = xyz.lines().collect();
     assert_eq!(lines[0], "30");
-    assert!(lines[1].contains("Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1"));
+    assert!(lines[1].contains("Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1"));
     assert!(lines[1].starts_with("Lattice=\"10 0 0 0 "));
     assert_eq!(lines.len(), 32);
     // The final state starts a new run.

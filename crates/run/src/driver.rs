@@ -21,6 +21,7 @@ use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, STATE, SUMMARY, Staging};
 use crate::run_file::{self, Mark, Phase, RunState};
 use crate::scene_file::{self, LoadedScene, SceneFile};
 use crate::summary::{self, Inputs, Summary};
+use crate::trajectory::Trajectory;
 
 /// Events per chunk: small enough for a responsive progress bar and Ctrl-C,
 /// large enough that the per-call cost vanishes.
@@ -109,6 +110,7 @@ pub fn run_new(
         dir: dir.to_path_buf(),
         monitor,
         warned: false,
+        trajectory: None,
     };
     driver.go()
 }
@@ -145,6 +147,10 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
     ));
     let sim = edisks_engine::restore(&loaded.scene, &state.engine, state.observables)
         .map_err(|e| engine_error(e, &loaded, Some(&label)))?;
+    let trajectory = match (&state.scene.output.trajectory, state.trajectory) {
+        (Some(spec), Some(mark)) => Some(Trajectory::resume(dir, spec, mark)?),
+        _ => None,
+    };
     let driver = Driver {
         sim,
         scene: state.scene,
@@ -160,6 +166,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         dir: dir.to_path_buf(),
         monitor,
         warned: false,
+        trajectory,
     };
     driver.go()
 }
@@ -210,6 +217,7 @@ struct Driver<'m> {
     dir: PathBuf,
     monitor: &'m mut dyn Monitor,
     warned: bool,
+    trajectory: Option<Trajectory>,
 }
 
 impl Driver<'_> {
@@ -220,20 +228,31 @@ impl Driver<'_> {
                 Phase::Relax => {
                     let (until_collisions, until_time) = self.relax_limits();
                     if until_collisions == u64::MAX && until_time == f64::INFINITY {
-                        self.begin_production();
+                        self.begin_production()?;
                         continue;
                     }
                     let stop = self.advance(until_collisions, until_time)?;
                     if stop != Stop::Events || self.sim.counters().collisions >= until_collisions {
-                        self.begin_production();
+                        self.begin_production()?;
                     }
                 }
                 Phase::Production => {
                     let (until_collisions, until_time) = self.production_limits();
+                    // The next frame's time is one more time limit (infinite
+                    // without a trajectory: then this is the plain run).
+                    let frame_time = self.next_frame_time();
                     let t0 = Instant::now();
-                    let stop = self.advance(until_collisions, until_time)?;
+                    let stop = self.advance(until_collisions, until_time.min(frame_time))?;
                     self.production_wall += t0.elapsed().as_secs_f64();
-                    if stop != Stop::Events || self.sim.counters().collisions >= until_collisions {
+                    if stop == Stop::Time && frame_time <= until_time {
+                        self.write_frame(frame_time)?;
+                    }
+                    let ended = match stop {
+                        Stop::Events => false,
+                        Stop::Time => until_time <= frame_time,
+                        _ => true,
+                    };
+                    if ended || self.sim.counters().collisions >= until_collisions {
                         self.phase = Phase::Done;
                     }
                 }
@@ -306,10 +325,38 @@ impl Driver<'_> {
         }
     }
 
-    fn begin_production(&mut self) {
-        self.production_start = Some(self.mark());
+    fn begin_production(&mut self) -> Result<()> {
+        let start = self.mark();
+        self.production_start = Some(start);
         self.sim.start_observing(self.scene.run.sample_interval);
         self.phase = Phase::Production;
+        if let Some(spec) = &self.scene.output.trajectory {
+            self.trajectory = Some(Trajectory::create(&self.dir, spec)?);
+            self.write_frame(start.time)?;
+        }
+        Ok(())
+    }
+
+    /// The trajectory's file name, once it exists.
+    fn trajectory_file(&self) -> Option<String> {
+        self.trajectory.as_ref().map(|t| t.file_name().to_string())
+    }
+
+    /// The time of the next frame (infinite without a trajectory).
+    fn next_frame_time(&self) -> f64 {
+        match (&self.trajectory, self.production_start) {
+            (Some(t), Some(start)) => t.next_time(start.time),
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// Appends the disks as they are now, stamped with the frame's time.
+    fn write_frame(&mut self, time: f64) -> Result<()> {
+        let (positions, velocities, images) = self.sim.snapshot();
+        if let Some(t) = &mut self.trajectory {
+            t.write(&self.info, time, &positions, &velocities, &images)?;
+        }
+        Ok(())
     }
 
     fn status(&self) -> Status {
@@ -358,12 +405,17 @@ impl Driver<'_> {
             checkpoint_seconds: self.checkpoint_seconds,
             engine: self.sim.checkpoint(),
             observables: self.sim.observer().clone(),
+            trajectory: None,
         }
     }
 
     /// Writes DIR/checkpoint.json; Ok(false) if the state cannot be stored.
     fn write_checkpoint(&mut self) -> Result<bool> {
-        match run_file::encode_run(&self.run_state()) {
+        let mut state = self.run_state();
+        if let Some(t) = &mut self.trajectory {
+            state.trajectory = Some(t.sync()?);
+        }
+        match run_file::encode_run(&state) {
             Ok(bytes) => {
                 let path = self.dir.join(CHECKPOINT);
                 run_file::write(&path, &bytes)?;
@@ -405,11 +457,10 @@ impl Driver<'_> {
 
     fn interrupt(mut self, stop: StopRequest) -> Result<Outcome> {
         let saved = self.write_checkpoint()?;
-        let files = if saved {
-            vec![CHECKPOINT.to_string()]
-        } else {
-            Vec::new()
-        };
+        let mut files: Vec<String> = self.trajectory_file().into_iter().collect();
+        if saved {
+            files.push(CHECKPOINT.to_string());
+        }
         let summary = self.summary(false, files);
         summary::write(&summary, &self.dir.join(SUMMARY))?;
         self.monitor.clear();
@@ -449,6 +500,7 @@ impl Driver<'_> {
         }
         let saved = self.write_checkpoint()?;
         let mut files: Vec<String> = staging.names().to_vec();
+        files.extend(self.trajectory_file());
         if saved {
             files.push(CHECKPOINT.to_string());
         }

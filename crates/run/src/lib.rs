@@ -39,6 +39,7 @@ mod overrides;
 pub mod run_file;
 mod scene_file;
 pub mod summary;
+pub mod trajectory;
 pub mod xyz;
 
 #[cfg(test)]
@@ -50,4 +51,5 @@ pub use locate::Source;
 pub use monitor::{Monitor, Silent, Status, StopRequest};
 pub use overrides::Override;
 pub use run_file::Phase;
-pub use scene_file::{LoadedScene, SceneFile, load, system_info, validate};
+pub use scene_file::{LoadedScene, OutputSpec, SceneFile, load, system_info, validate};
+pub use trajectory::{TrajectoryFormat, TrajectorySpec};

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::envelope::{tmp_path, write_atomic};
 use crate::error::{Result, RunError, input};
+use crate::trajectory::{TRAJECTORY_LAMMPS, TRAJECTORY_XYZ};
 
 /// The checkpoint of a run.
 pub const CHECKPOINT: &str = "checkpoint.json";
@@ -50,10 +51,17 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
             dir.display()
         )));
     }
-    let mut names: Vec<String> = [CHECKPOINT, SUMMARY, STATE, FINAL_XYZ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut names: Vec<String> = [
+        CHECKPOINT,
+        SUMMARY,
+        STATE,
+        FINAL_XYZ,
+        TRAJECTORY_XYZ,
+        TRAJECTORY_LAMMPS,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     if let Some(files) = previous
         .as_ref()
         .and_then(|s| s.get("files"))

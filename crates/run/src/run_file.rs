@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::envelope::{self, decode, decode_value, encode};
 use crate::error::{Result, input};
 use crate::scene_file::SceneFile;
+use crate::trajectory::TrajectoryMark;
 
 /// Format tag of DIR/checkpoint.json.
 pub const RUN_FORMAT: &str = "edisks-run-checkpoint";
@@ -76,6 +77,10 @@ pub struct RunState {
     pub engine: Checkpoint,
     /// The measurements so far.
     pub observables: Observables,
+    /// How far the trajectory had got (absent without one, or before
+    /// production).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectoryMark>,
 }
 
 /// The bytes of a run checkpoint.

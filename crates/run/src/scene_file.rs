@@ -15,6 +15,7 @@ use toml::{Table, Value};
 use crate::error::{Result, input, input_at};
 use crate::locate::Source;
 use crate::overrides::Override;
+use crate::trajectory::TrajectorySpec;
 
 /// A scene file: the engine's scene sections plus the observables.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -38,6 +39,26 @@ pub struct SceneFile {
     /// What to measure.
     #[serde(default)]
     pub observables: ObservablesSpec,
+    /// Files beyond the results: trajectories. Absent from summaries and
+    /// checkpoints when empty, so runs without it write what they always did.
+    #[serde(default, skip_serializing_if = "OutputSpec::is_empty")]
+    pub output: OutputSpec,
+}
+
+/// `[output]`: what a run writes besides its results.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Frames during production, off unless given.
+    #[serde(default)]
+    pub trajectory: Option<TrajectorySpec>,
+}
+
+impl OutputSpec {
+    /// Nothing asked for.
+    pub fn is_empty(&self) -> bool {
+        self.trajectory.is_none()
+    }
 }
 
 impl SceneFile {
@@ -162,6 +183,11 @@ pub fn validate(
                 at("run")
             ),
         ));
+    }
+    if let Some(t) = &file.output.trajectory
+        && let Err((key, msg)) = t.validate()
+    {
+        return Err(input_at(key, format!("{}: {msg}", at(key))));
     }
     let info = system_info(&scene, &resolved);
     file.observables

@@ -5,11 +5,43 @@ use std::fmt::Write;
 use edisks_engine::SystemInfo;
 use edisks_geometry::Vec2;
 
-/// One frame: N lines `D x y 0 vx vy 0 0.5` under an extended-XYZ header.
-/// The cell is L_x by L_y (an open column uses the highest centre + 1, so
-/// the cell holds every disk); z is 0 and the cell's third axis is 1.
+/// One frame: N lines `X id x y 0 vx vy 0 0.5` under an extended-XYZ
+/// header. `X` is ASE's dummy element (number 0, mass 1: the reduced unit
+/// of mass); ids count from 1, in the engine's order. The cell is L_x by
+/// L_y (see [`cell_height`]); z is 0 and the cell's third axis is 1.
 pub fn frame(info: &SystemInfo, time: f64, positions: &[Vec2], velocities: &[Vec2]) -> String {
-    let ly = if info.height.is_finite() {
+    let ly = cell_height(info, positions);
+    let mut s = String::with_capacity(64 * (positions.len() + 2));
+    let _ = writeln!(s, "{}", positions.len());
+    let _ = writeln!(
+        s,
+        "Lattice=\"{} 0 0 0 {} 0 0 0 1\" Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1 \
+         Time={} pbc=\"T {} F\"",
+        info.width,
+        ly,
+        time,
+        if info.periodic_y { "T" } else { "F" }
+    );
+    let radius = 0.5 * info.diameter;
+    for (i, (p, v)) in positions.iter().zip(velocities).enumerate() {
+        let _ = writeln!(
+            s,
+            "X {} {} {} 0 {} {} 0 {radius}",
+            i + 1,
+            p.x,
+            p.y,
+            v.x,
+            v.y
+        );
+    }
+    s
+}
+
+/// The cell's height: the periodic height, a lid's centre height plus a
+/// radius, or in an open column the highest centre plus a diameter (so
+/// the cell holds every disk).
+pub fn cell_height(info: &SystemInfo, positions: &[Vec2]) -> f64 {
+    if info.height.is_finite() {
         if info.periodic_y {
             info.height
         } else {
@@ -18,23 +50,7 @@ pub fn frame(info: &SystemInfo, time: f64, positions: &[Vec2], velocities: &[Vec
         }
     } else {
         positions.iter().map(|p| p.y).fold(0.0, f64::max) + info.diameter
-    };
-    let mut s = String::with_capacity(64 * (positions.len() + 2));
-    let _ = writeln!(s, "{}", positions.len());
-    let _ = writeln!(
-        s,
-        "Lattice=\"{} 0 0 0 {} 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 \
-         Time={} pbc=\"T {} F\"",
-        info.width,
-        ly,
-        time,
-        if info.periodic_y { "T" } else { "F" }
-    );
-    let radius = 0.5 * info.diameter;
-    for (p, v) in positions.iter().zip(velocities) {
-        let _ = writeln!(s, "D {} {} 0 {} {} 0 {radius}", p.x, p.y, v.x, v.y);
     }
-    s
 }
 
 #[cfg(test)]
@@ -58,7 +74,7 @@ mod tests {
         let lines: Vec<&str> = f.lines().collect();
         assert_eq!(lines.len(), 4);
         assert_eq!(lines[0], "2");
-        assert!(lines[1].starts_with("Lattice=\"4 0 0 0 4.25 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=12.5"));
-        assert_eq!(lines[3], "D 2 3.25 0 0 0.5 0 0.5");
+        assert!(lines[1].starts_with("Lattice=\"4 0 0 0 4.25 0 0 0 1\" Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1 Time=12.5"));
+        assert_eq!(lines[3], "X 2 2 3.25 0 0 0.5 0 0.5");
     }
 }
