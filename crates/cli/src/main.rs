@@ -74,6 +74,11 @@ struct RunArgs {
     /// Start afresh even if the output folder holds an unfinished run.
     #[arg(long)]
     force: bool,
+    /// Safe to repeat (a scheduler's re-queued job): skip this scene's
+    /// finished run in the output folder, continue its interrupted one,
+    /// start otherwise. The lines of a sweep's commands.txt use it.
+    #[arg(long, conflicts_with_all = ["force", "resume"])]
+    idempotent: bool,
 }
 
 /// Large arrays on huge pages: +20-27 % events/s at 1e5-1e6 disks, nothing
@@ -97,6 +102,13 @@ fn main() -> ExitCode {
             ExitCode::from(exit::EXIT_OK)
         }
         Ok(Outcome::Interrupted(stop)) => ExitCode::from(signals::exit_status(stop.code)),
+        Ok(Outcome::AlreadyComplete(summary)) => {
+            println!(
+                "{}: complete for this scene; nothing to run",
+                summary.display()
+            );
+            ExitCode::from(exit::EXIT_OK)
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(exit::exit_status(&e))
@@ -120,5 +132,13 @@ fn run(args: RunArgs) -> anyhow::Result<Outcome> {
         PathBuf::from("runs").join(stem)
     });
     let mut terminal = Terminal::new(args.quiet)?;
+    if args.idempotent {
+        return Ok(edisks_run::run_idempotent(
+            loaded,
+            &out,
+            &opts,
+            &mut terminal,
+        )?);
+    }
     Ok(edisks_run::run_new(loaded, &out, &opts, &mut terminal)?)
 }

@@ -8,9 +8,10 @@
 //! process groups, so a terminal's Ctrl-C reaches only the sweep, which
 //! passes one SIGINT to each child (each writes its checkpoint and stops).
 //!
-//! Resuming: a point whose summary.json says complete = true is never run
-//! again; one with a checkpoint continues with `edisks run --resume`; any
-//! other starts afresh. After a SIGKILL of the sweep its children live on
+//! Resuming: every child is `edisks run --idempotent`, the line of
+//! commands.txt, so a point whose summary.json says complete = true is
+//! never run again, one with a checkpoint continues, any other starts
+//! afresh: the same rule whether this command or a scheduler runs it. After a SIGKILL of the sweep its children live on
 //! (orphans): each point folder holds `sweep.pid`, and a new sweep that
 //! finds that process alive stops it with SIGINT and resumes the point from
 //! the checkpoint it writes.
@@ -219,19 +220,10 @@ impl Shared {
             // An orphan finished it meanwhile.
             return self.set_status(i, Status::Done, Some(0));
         }
+        // The child decides (skip, resume or start) by the rule of
+        // commands.txt's lines; this is only for the note.
         let resume = folder.join(CHECKPOINT).is_file();
-        let args = if resume {
-            vec![
-                "run".to_string(),
-                "--quiet".to_string(),
-                "--resume".to_string(),
-                folder.display().to_string(),
-            ]
-        } else {
-            let mut a = manifest::run_args(&m, &self.dir, &e);
-            a.push("--force".to_string());
-            a
-        };
+        let args = manifest::run_args(&m, &self.dir, &e);
         let log = OpenOptions::new()
             .create(true)
             .append(true)

@@ -442,3 +442,113 @@ fn a_packed_sweep_reports_what_the_sweep_reports() {
         "earlier drops are kept on record"
     );
 }
+
+/// A scheduler's view: commands.txt run by xargs two at a time, the whole
+/// job killed (SIGKILL) mid-sweep and every line queued again. Finished
+/// points are skipped, interrupted ones continue, and the result is the
+/// uninterrupted sweep's, bit for bit.
+#[test]
+fn commands_requeued_under_xargs_after_a_kill_give_the_uninterrupted_sweep() {
+    let dir = scratch("requeue");
+    let smoke = smoke();
+    let smoke = smoke.to_str().unwrap();
+    let reference = edisks_cmd(&dir, &sweep_args("ref", smoke)[..])
+        .args(["-q"])
+        .output()
+        .unwrap();
+    ok(&reference);
+    let dry = edisks_cmd(
+        &dir,
+        &[
+            "sweep",
+            smoke,
+            "--out",
+            "requeued-sweep",
+            "--replicas",
+            "2",
+            "--dry-run",
+            "-q",
+        ],
+    )
+    .output()
+    .unwrap();
+    ok(&dry);
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_edisks")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    // The lines as a scheduler gets them (xargs reads them from stdin).
+    let commands = std::fs::read_to_string(dir.join("requeued-sweep/commands.txt")).unwrap();
+    let lines: String = commands
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(dir.join("lines.txt"), lines).unwrap();
+    let queue = || {
+        let mut c = Command::new("xargs");
+        c.args(["-d", "\n", "-P", "2", "-I", "LINE", "sh", "-c", "LINE"])
+            .current_dir(&dir)
+            .env("PATH", &path)
+            .env_remove("RUST_BACKTRACE")
+            .stdin(std::fs::File::open(dir.join("lines.txt")).unwrap())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        c
+    };
+    let q = dir.join("requeued-sweep");
+    let mut job = queue().spawn().unwrap();
+    wait_for("a finished point and another with a checkpoint", || {
+        let done = done_points(&q);
+        let running = manifest(&q)["points"].as_array().unwrap().iter().any(|p| {
+            let d = p["dir"].as_str().unwrap();
+            !done.iter().any(|x| x == d) && q.join(d).join("checkpoint.json").is_file()
+        });
+        !done.is_empty() && running
+    });
+    // The whole job dies, as under a scheduler's kill: xargs is stopped
+    // (it starts nothing more), its runs are killed (found by this test's
+    // own folder in their command lines, nothing else), then xargs.
+    let pid = job.id().to_string();
+    Command::new("kill").args(["-STOP", &pid]).status().unwrap();
+    let runs = format!("{}/points/", q.display());
+    Command::new("pkill")
+        .args(["-KILL", "-f", &runs])
+        .status()
+        .unwrap();
+    job.kill().unwrap();
+    job.wait().unwrap();
+    let before = fingerprints(&q);
+    assert!(
+        before.len() < 6,
+        "every point finished before the kill: {before:?}"
+    );
+    let again = queue().status().unwrap();
+    assert!(again.success(), "the re-queued lines failed: {again:?}");
+    // No point finished before the kill ran again.
+    let after = fingerprints(&q);
+    for (p, f) in &before {
+        assert_eq!(after.get(p), Some(f), "{p} was run again");
+    }
+    assert_eq!(after.len(), 6);
+    let reference = dir.join("ref");
+    for p in after.keys() {
+        let (a, b) = (reference.join(p), q.join(p));
+        for e in std::fs::read_dir(&a).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            if name.ends_with(".csv") || name == "state.json" || name == "final.xyz" {
+                assert!(
+                    std::fs::read(a.join(&name)).unwrap() == std::fs::read(b.join(&name)).unwrap(),
+                    "{p}/{name} differs from the uninterrupted sweep's"
+                );
+            }
+        }
+        assert_eq!(
+            summary_without_wall_time(&a),
+            summary_without_wall_time(&b),
+            "{p}"
+        );
+    }
+}

@@ -43,6 +43,9 @@ pub enum Outcome {
     Complete(Box<Finished>),
     /// Stopped on request after writing a checkpoint.
     Interrupted(StopRequest),
+    /// Nothing to do: the folder holds this scene's finished run (its
+    /// summary.json).
+    AlreadyComplete(PathBuf),
 }
 
 /// A finished run.
@@ -113,6 +116,41 @@ pub fn run_new(
         trajectory: None,
     };
     driver.go()
+}
+
+/// Brings the run of `loaded` in `dir` to its end whatever the folder
+/// holds, so that the same call may be repeated (a scheduler re-queues a
+/// killed job): this scene's finished run is left alone, its interrupted
+/// run continues from the checkpoint, and anything else starts afresh. An
+/// unfinished run of another scene (or other overrides) is refused.
+pub fn run_idempotent(
+    loaded: LoadedScene,
+    dir: &Path,
+    opts: &Options,
+    monitor: &mut dyn Monitor,
+) -> Result<Outcome> {
+    if let Some(done) = outdir::completed_scene(dir) {
+        if done == loaded.file {
+            return Ok(Outcome::AlreadyComplete(dir.join(SUMMARY)));
+        }
+        // Another scene's finished run: its results are replaced.
+        return run_new(loaded, dir, opts, monitor);
+    }
+    let checkpoint = dir.join(CHECKPOINT);
+    if checkpoint.is_file() {
+        let state = run_file::read_run(&checkpoint)?;
+        if state.scene != loaded.file {
+            return Err(input(format!(
+                "{}: holds an unfinished run of another scene or other overrides \
+                 (from {}); refusing to mix them: use another --out, or pass \
+                 --force instead of --idempotent to start afresh",
+                dir.display(),
+                state.scene_path
+            )));
+        }
+        return resume(dir, opts, monitor);
+    }
+    run_new(loaded, dir, opts, monitor)
 }
 
 /// Continues the run in `dir` from its checkpoint.

@@ -45,7 +45,7 @@ pub mod xyz;
 #[cfg(test)]
 mod fuzz_tests;
 
-pub use driver::{Finished, Options, Outcome, resume, run_new};
+pub use driver::{Finished, Options, Outcome, resume, run_idempotent, run_new};
 pub use error::{InputError, Result, RunError, input, input_at};
 pub use locate::Source;
 pub use monitor::{Monitor, Silent, Status, StopRequest};

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::envelope::{tmp_path, write_atomic};
 use crate::error::{Result, RunError, input};
+use crate::scene_file::SceneFile;
 use crate::trajectory::{TRAJECTORY_LAMMPS, TRAJECTORY_XYZ};
 
 /// The checkpoint of a run.
@@ -84,6 +85,15 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The scene of the finished run in `dir`, if its summary says complete.
+pub fn completed_scene(dir: &Path) -> Option<SceneFile> {
+    let s = read_summary(dir)?;
+    if s.get("complete").and_then(serde_json::Value::as_bool) != Some(true) {
+        return None;
+    }
+    serde_json::from_value(s.get("scene")?.clone()).ok()
 }
 
 fn read_summary(dir: &Path) -> Option<serde_json::Value> {

@@ -200,6 +200,7 @@ pub fn run_args(m: &Manifest, sweep_dir: &Path, e: &Entry) -> Vec<String> {
         "--out".to_string(),
         sweep_dir.join(&e.dir).display().to_string(),
         "--quiet".to_string(),
+        "--idempotent".to_string(),
         "--checkpoint-seconds".to_string(),
         format!("{}", m.sweep.checkpoint_seconds),
     ];
@@ -239,8 +240,9 @@ pub fn read_summary(folder: &Path) -> Option<serde_json::Value> {
 pub fn write_commands(m: &Manifest, sweep_dir: &Path) -> Result<()> {
     let mut text = format!(
         "# {} points of the sweep in {}; run each line from {}\n\
-         # (e.g. one array task per line). An interrupted point continues with\n\
-         # `edisks run --resume <its --out folder>`; `edisks sweep` does that itself.\n",
+         # (e.g. one array task per line). Each line is safe to repeat (--idempotent):\n\
+         # a finished point is skipped, an interrupted one continues from its\n\
+         # checkpoint, any other starts; `edisks sweep` runs the same lines.\n",
         m.points.len(),
         sweep_dir.display(),
         m.cwd
