@@ -10,6 +10,9 @@ use edisks_run::{Monitor, Status, StopRequest};
 
 use crate::signals::{self, Signals};
 
+/// The longest wait for the first progress report.
+const FIRST_REPORT: Duration = Duration::from_secs(1);
+
 /// The cli's monitor of a run: progress on stderr, signals as stops.
 #[derive(Debug)]
 pub struct Terminal {
@@ -123,8 +126,10 @@ impl Progress {
             return;
         }
         if self.last_draw.is_none() {
-            // First call: wait one interval before the first report.
-            self.last_draw = Some(now);
+            // First call: the first report comes a second later at most (a
+            // short run in line mode showed nothing but its banner).
+            let first = self.interval.min(FIRST_REPORT);
+            self.last_draw = Some(now.checked_sub(self.interval - first).unwrap_or(now));
             return;
         }
         self.last_draw = Some(now);

@@ -268,6 +268,8 @@ fn first_ignored_key(input: &Table, echo: &Table, prefix: &str) -> Option<String
             format!("{prefix}.{k}")
         };
         match (v, echo.get(k)) {
+            // An empty table names no key (`[output]` with nothing in it).
+            (Value::Table(a), None) if a.is_empty() => {}
             (_, None) => return Some(path),
             (Value::Table(a), Some(Value::Table(b))) => {
                 if let Some(found) = first_ignored_key(a, b, &path) {
@@ -309,6 +311,18 @@ mod tests {
         let e = r.unwrap_err();
         assert!(e.is_input(), "{e}");
         e.to_string()
+    }
+
+    #[test]
+    fn an_empty_output_table_was_refused_as_an_unknown_key() {
+        let text = format!("{GOOD}\n[output]\n");
+        let s = load_text(&text, &[]).unwrap();
+        assert!(s.file.output.is_empty());
+        let e = msg(load_text(&text, &["output.trajectory.interval=0"]));
+        assert!(
+            e.contains("output.trajectory.interval = 0 is out of range"),
+            "{e}"
+        );
     }
 
     #[test]
