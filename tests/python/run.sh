@@ -46,3 +46,31 @@ for run in "xyz extxyz true" "xyz-unwrapped extxyz false" "lammps lammps true"; 
         --set "output.trajectory={ interval = 4.0, format = \"$2\", wrap = $3 }" > /dev/null
 done
 "$venv/bin/python" tests/python/check_readers.py "$work"
+# Configurations in: ASE writes a start (positions only, as a user's
+# structure usually is: a loose lattice of 30 disks, 1.2 d apart; ASE's
+# 8 decimals would round touching disks into overlap, which edisks
+# refuses), edisks starts from it, and its first frame is that
+# configuration.
+"$venv/bin/python" - "$work" <<'PY'
+import sys
+import ase
+import ase.io
+pos = [[0.6 + 1.2 * (k % 8), 0.7 + 1.2 * (k // 8), 0.0] for k in range(30)]
+a = ase.Atoms("X30", positions=pos, cell=[10.0, 40.0, 1.0], pbc=[True, False, False])
+ase.io.write(sys.argv[1] + "/ase-start.xyz", a, format="extxyz")
+PY
+"$bin" run "$scene" --out "$work/from-ase" -q \
+    --set 'start={ kind = "xyz", file = "ase-start.xyz" }' \
+    --set run.relax_collisions_per_particle=0 \
+    --set 'output.trajectory={ interval = 4.0 }' > /dev/null
+"$venv/bin/python" - "$work" <<'PY'
+import sys
+import numpy as np
+import ase.io
+w = sys.argv[1]
+given = ase.io.read(w + "/ase-start.xyz")
+first = ase.io.read(w + "/from-ase/trajectory.xyz", index=0)
+d = np.abs(first.get_positions() - given.get_positions()).max()
+print(("ok   " if d < 1e-12 else "FAIL ") + f"a run started from ASE's file begins there (max diff {d:.1e})")
+sys.exit(0 if d < 1e-12 else 1)
+PY

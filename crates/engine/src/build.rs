@@ -7,7 +7,7 @@ use edisks_geometry::{Field, Gravity, NoField, Vec2};
 use crate::boundary::{Boundary, Column, FloorRule, PeriodicBox};
 use crate::cells::Grid;
 use crate::disks::Disks;
-use crate::init::{Placement, place};
+use crate::init::{Configuration, Given, Placement, place};
 use crate::rules::{CollisionRule, Elastic, Inelastic, Tc};
 use crate::system::System;
 use crate::{
@@ -37,6 +37,26 @@ struct Parts<O> {
 pub fn build<O: Observer + Send + 'static>(
     scene: &Scene,
     start: Option<&Checkpoint>,
+    observer: O,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    let given = start.map_or(Given::Nothing, Given::State);
+    build_given(scene, given, observer)
+}
+
+/// Builds a system of `scene` whose disks start as `configuration` says
+/// (`start.kind = "xyz"`: the caller has read the file). A configuration
+/// that does not fit the box is refused with the disks it concerns.
+pub fn build_from<O: Observer + Send + 'static>(
+    scene: &Scene,
+    configuration: &Configuration,
+    observer: O,
+) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    build_given(scene, Given::Configuration(configuration), observer)
+}
+
+fn build_given<O: Observer + Send + 'static>(
+    scene: &Scene,
+    start: Given<'_>,
     observer: O,
 ) -> Result<Box<dyn Simulation<O>>, EngineError> {
     let res = scene.resolve()?;

@@ -11,30 +11,66 @@ pub(crate) struct Placement {
     pub v: Vec<Vec2>,
 }
 
+/// A configuration given by the caller (`start.kind = "xyz"`): disk
+/// centres in reduced units, and velocities or none (then drawn as for a
+/// lattice, Maxwellian at `start.temperature`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Configuration {
+    /// Centres, in the order of the disks.
+    pub r: Vec<Vec2>,
+    /// Velocities, one per disk, if given.
+    pub v: Option<Vec<Vec2>>,
+}
+
+/// What a build starts from, besides the scene's own placements.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Given<'a> {
+    /// Nothing: the scene's lattice or random placement.
+    Nothing,
+    /// An earlier run's state.
+    State(&'a Checkpoint),
+    /// A configuration the caller read.
+    Configuration(&'a Configuration),
+}
+
 /// Makes the initial state of `scene`, drawing from `rng`.
 pub(crate) fn place(
     scene: &Scene,
     res: &Resolved,
-    start: Option<&Checkpoint>,
+    start: Given<'_>,
     rng: &mut Rng,
 ) -> Result<Placement, EngineError> {
     let periodic = res.height.is_finite() && scene.domain.kind == crate::BoxKind::Periodic;
+    let mut given_v = None;
     let r = match (scene.start.kind, start) {
-        (_, Some(ck)) => return from_state(ck, res),
-        (StartKind::State, None) => {
+        (_, Given::State(ck)) => return from_state(ck, res),
+        (_, Given::Configuration(c)) => {
+            check_configuration(c, res, periodic)?;
+            given_v = c.v.clone();
+            c.r.clone()
+        }
+        (StartKind::State, Given::Nothing) => {
             return Err(EngineError::State(
                 "start.kind = \"state\" but no state was given".into(),
             ));
         }
-        (StartKind::Lattice, None) => {
+        (StartKind::Xyz, Given::Nothing) => {
+            return Err(EngineError::State(
+                "start.kind = \"xyz\" but no configuration was given".into(),
+            ));
+        }
+        (StartKind::Lattice, Given::Nothing) => {
             if periodic {
                 periodic_lattice(res)?
             } else {
                 column_lattice(res, scene.start.spacing)?
             }
         }
-        (StartKind::Random, None) => random(res, periodic, rng)?,
+        (StartKind::Random, Given::Nothing) => random(res, periodic, rng)?,
     };
+    if let Some(v) = given_v {
+        return Ok(Placement { r, v });
+    }
     let sigma = scene.start.temperature.sqrt();
     let mut v: Vec<Vec2> = (0..res.n)
         .map(|_| Vec2::new(sample_gaussian(rng, sigma), sample_gaussian(rng, sigma)))
@@ -230,7 +266,187 @@ fn from_state(ck: &Checkpoint, res: &Resolved) -> Result<Placement, EngineError>
     Ok(Placement { r, v })
 }
 
+/// Refuses a configuration that does not fit the box, naming the disks
+/// (ids from 1, in the file's order): wrong count, non-finite values, a
+/// centre outside the box or below the floor contact, overlapping pairs.
+fn check_configuration(
+    c: &Configuration,
+    res: &Resolved,
+    periodic: bool,
+) -> Result<(), EngineError> {
+    let fail = |m: String| Err(EngineError::State(m));
+    if c.r.len() != res.n {
+        return fail(format!(
+            "the configuration has {} disks, the scene {} (box.n or box.layers)",
+            c.r.len(),
+            res.n
+        ));
+    }
+    if let Some(v) = &c.v
+        && let Some(i) = v.iter().position(|v| !(v.x.is_finite() && v.y.is_finite()))
+    {
+        return fail(format!("disk {} has a non-finite velocity", i + 1));
+    }
+    if c.v.as_ref().is_some_and(|v| v.len() != c.r.len()) {
+        return fail("the configuration has more or fewer velocities than disks".into());
+    }
+    let floor = if periodic {
+        0.0
+    } else {
+        crate::boundary::FLOOR_Y
+    };
+    let top = if res.height.is_finite() {
+        res.height
+    } else {
+        f64::INFINITY
+    };
+    for (i, p) in c.r.iter().enumerate() {
+        let id = i + 1;
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return fail(format!("disk {id} has a non-finite position"));
+        }
+        if !(0.0..res.width).contains(&p.x) {
+            return fail(format!(
+                "disk {id} at x = {} is outside the box (0 <= x < {})",
+                p.x, res.width
+            ));
+        }
+        if p.y < floor - 1e-9 {
+            return fail(format!(
+                "disk {id} at y = {} is below the floor (centres at y >= {floor})",
+                p.y
+            ));
+        }
+        if p.y > top + 1e-9 {
+            return fail(format!(
+                "disk {id} at y = {} is above the box (centres at y <= {top})",
+                p.y
+            ));
+        }
+    }
+    if let Some((a, b, d)) = first_overlap(&c.r, res.width, periodic.then_some(res.height)) {
+        return fail(format!(
+            "disks {} and {} overlap (centres {d:.12} d apart, 1 - {:.1e}); \
+             a file written with few digits (ASE writes 8 decimals) rounds touching \
+             disks into overlap: write at least 12 significant digits",
+            a + 1,
+            b + 1,
+            1.0 - d
+        ));
+    }
+    Ok(())
+}
+
+/// The first overlapping pair (by the lower index) and its distance, found
+/// on a grid of unit cells (O(N)); x periodic, y periodic when `height`.
+fn first_overlap(r: &[Vec2], width: f64, height: Option<f64>) -> Option<(usize, usize, f64)> {
+    use std::collections::HashMap;
+    let cell = |p: &Vec2| (p.x.floor() as i64, p.y.floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, p) in r.iter().enumerate() {
+        grid.entry(cell(p)).or_default().push(i);
+    }
+    let (nx, ny) = (width.ceil() as i64, height.map(|h| h.ceil() as i64));
+    let mut found: Option<(usize, usize, f64)> = None;
+    for (i, p) in r.iter().enumerate() {
+        let (cx, cy) = cell(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                let (mut kx, mut ky) = (cx + dx, cy + dy);
+                kx = kx.rem_euclid(nx);
+                if let Some(ny) = ny {
+                    ky = ky.rem_euclid(ny);
+                }
+                for &j in grid.get(&(kx, ky)).map_or(&[][..], Vec::as_slice) {
+                    if j <= i {
+                        continue;
+                    }
+                    let mut d = r[j] - p;
+                    d.x -= width * (d.x / width).round();
+                    if let Some(h) = height {
+                        d.y -= h * (d.y / h).round();
+                    }
+                    let dist = d.norm();
+                    if dist < 1.0 - 1e-9 && found.is_none_or(|f| (i, j) < (f.0, f.1)) {
+                        found = Some((i, j, dist));
+                    }
+                }
+            }
+        }
+    }
+    found
+}
+
 /// True if the state comes from a periodic box (no gravity, finite height).
 fn periodic_state(ck: &Checkpoint) -> bool {
     ck.g == 0.0 && ck.periodic_y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column of 4 x 2 = 8 disks, and a loose configuration of them.
+    fn column() -> (Scene, Resolved, Vec<Vec2>) {
+        let scene = Scene::column(4.0, 2.0, 25.0, 0.9);
+        let res = scene.resolve().unwrap();
+        let r = (0..8)
+            .map(|k| Vec2::new(0.5 + (k % 4) as f64, 0.6 + 1.5 * (k / 4) as f64))
+            .collect();
+        (scene, res, r)
+    }
+
+    fn refusal(r: Vec<Vec2>, v: Option<Vec<Vec2>>) -> String {
+        let (_, res, _) = column();
+        match check_configuration(&Configuration { r, v }, &res, false) {
+            Err(EngineError::State(m)) => m,
+            other => panic!("not refused: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_configuration_that_fits_is_placed_as_given_with_drawn_velocities() {
+        let (scene, res, r) = column();
+        let c = Configuration {
+            r: r.clone(),
+            v: None,
+        };
+        let mut rng = edisks_bath::rng_from_seed(1);
+        let p = place(&scene, &res, Given::Configuration(&c), &mut rng).unwrap();
+        assert_eq!(p.r, r);
+        assert_eq!(p.v.len(), 8);
+        let v = vec![Vec2::new(1.0, 2.0); 8];
+        let c = Configuration {
+            r,
+            v: Some(v.clone()),
+        };
+        let p = place(&scene, &res, Given::Configuration(&c), &mut rng).unwrap();
+        assert_eq!(p.v, v);
+    }
+
+    #[test]
+    fn a_configuration_that_does_not_fit_names_its_disks() {
+        let (_, _, r) = column();
+        let mut over = r.clone();
+        over[6] = Vec2::new(over[1].x + 0.3, over[1].y + 0.2);
+        assert!(refusal(over, None).starts_with("disks 2 and 7 overlap"));
+        // Across the periodic side walls too.
+        let mut wrap = r.clone();
+        wrap[0] = Vec2::new(0.1, 0.6);
+        wrap[3] = Vec2::new(3.8, 0.6);
+        assert!(refusal(wrap, None).starts_with("disks 1 and 4 overlap"));
+        let mut low = r.clone();
+        low[4].y = 0.2;
+        assert!(refusal(low, None).starts_with("disk 5 at y = 0.2 is below the floor"));
+        let mut out = r.clone();
+        out[2].x = 4.0;
+        assert!(refusal(out, None).starts_with("disk 3 at x = 4 is outside the box"));
+        assert!(
+            refusal(r[..7].to_vec(), None)
+                .starts_with("the configuration has 7 disks, the scene 8")
+        );
+        let mut nan = vec![Vec2::zeros(); 8];
+        nan[5].x = f64::NAN;
+        assert_eq!(refusal(r, Some(nan)), "disk 6 has a non-finite velocity");
+    }
 }

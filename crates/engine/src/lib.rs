@@ -32,9 +32,10 @@ mod simulation;
 mod system;
 mod validate;
 
-pub use build::{build, restore};
+pub use build::{build, build_from, restore};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint, DiskState, SampleClock};
 pub use error::{EngineError, SceneError};
+pub use init::Configuration;
 pub use observer::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
 pub use scene::{
     BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, RunSpec, Scene, StartKind, StartSpec,

@@ -169,6 +169,10 @@ pub enum StartKind {
     Random,
     /// A state file of an earlier run (`file`).
     State,
+    /// A configuration of positions (and velocities, if given) that the
+    /// caller reads from an extended XYZ file (`file`, `frame`) and hands
+    /// to [`crate::build_from`].
+    Xyz,
 }
 
 /// The initial state.
@@ -184,9 +188,13 @@ pub struct StartSpec {
     /// Lattice spacing in diameters (> 1: a loose lattice).
     #[serde(default = "default_spacing")]
     pub spacing: f64,
-    /// State file for `kind = "state"` (relative to the scene file).
+    /// State file for `kind = "state"`, extended XYZ file for `kind =
+    /// "xyz"` (relative to the scene file).
     #[serde(default)]
     pub file: Option<String>,
+    /// The frame of an XYZ file: 0 the first, -1 (the default) the last.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<i64>,
 }
 
 fn default_start_kind() -> StartKind {
@@ -204,6 +212,7 @@ impl Default for StartSpec {
             temperature: 1.0,
             spacing: 1.1,
             file: None,
+            frame: None,
         }
     }
 }

@@ -118,6 +118,11 @@ impl Scene {
                 key: "start.file (start.kind = \"state\")".into(),
             });
         }
+        if self.start.kind == StartKind::Xyz && self.start.file.is_none() {
+            return Err(SceneError::Missing {
+                key: "start.file (start.kind = \"xyz\")".into(),
+            });
+        }
         match &b.floor {
             FloorSpec::Thermal { temperature } => {
                 positive_finite("box.floor.temperature", *temperature)?;

@@ -69,6 +69,7 @@ fn start_spec() -> impl Strategy<Value = StartSpec> {
             temperature,
             spacing,
             file: None,
+            frame: None,
         })
 }
 

@@ -14,6 +14,7 @@ use std::time::Instant;
 use edisks_engine::{EngineError, Limits, Simulation, StartKind, Stop, SystemInfo};
 use edisks_observables::Observables;
 
+use crate::configuration::read_xyz_frame;
 use crate::error::{Result, RunError, input, input_at};
 use crate::locate::Source;
 use crate::monitor::{Monitor, Status, StopRequest};
@@ -69,17 +70,7 @@ pub fn run_new(
     check_interval(opts.checkpoint_seconds)?;
     // Read the start state before touching the output folder: a bad state
     // file is bad input, and leaves nothing behind.
-    let start = match loaded.file.start.kind {
-        StartKind::State => {
-            let file = loaded.file.start.file.clone().unwrap_or_default();
-            let label = format!("{}: start.file = \"{file}\"", loaded.at("start.file"));
-            Some((
-                run_file::read_state(&loaded.folder().join(&file), &label)?,
-                label,
-            ))
-        }
-        _ => None,
-    };
+    let start = read_start(&loaded)?;
     let observables = Observables::new(&loaded.file.observables, &loaded.info)
         .map_err(|e| input_at(e.key(), format!("{}: {e}", loaded.at("observables"))))?;
     monitor.note(&format!(
@@ -89,11 +80,12 @@ pub fn run_new(
         loaded.source.label,
         dir.display()
     ));
-    let sim = edisks_engine::build(&loaded.scene, start.as_ref().map(|(ck, _)| ck), observables)
-        .map_err(|e| {
-            let state_at = start.as_ref().map(|(_, l)| l.clone());
-            engine_error(e, &loaded, state_at.as_deref())
-        })?;
+    let sim = match &start {
+        Start::Scene => edisks_engine::build(&loaded.scene, None, observables),
+        Start::State(ck, _) => edisks_engine::build(&loaded.scene, Some(ck), observables),
+        Start::Xyz(c, _) => edisks_engine::build_from(&loaded.scene, c, observables),
+    }
+    .map_err(|e| engine_error(e, &loaded, start.label()))?;
     // Only now is the input known good: clear and claim the folder.
     outdir::prepare_fresh(dir, opts.force)?;
     let driver = Driver {
@@ -153,6 +145,63 @@ pub fn run_idempotent(
     run_new(loaded, dir, opts, monitor)
 }
 
+/// What a new run starts from, read before anything is written.
+enum Start {
+    /// The scene's own placement.
+    Scene,
+    /// A state file, and where it was named.
+    State(Box<edisks_engine::Checkpoint>, String),
+    /// A frame of an XYZ file, and where it was named.
+    Xyz(edisks_engine::Configuration, String),
+}
+
+impl Start {
+    /// (where the start was named, what it is) for messages.
+    fn label(&self) -> Option<(&str, &'static str)> {
+        match self {
+            Start::Scene => None,
+            Start::State(_, l) => Some((l, "state")),
+            Start::Xyz(_, l) => Some((l, "configuration")),
+        }
+    }
+}
+
+/// Reads the state or XYZ file `start.file` names (bad input, if bad).
+fn read_start(loaded: &LoadedScene) -> Result<Start> {
+    let file = loaded.file.start.file.clone().unwrap_or_default();
+    let label = format!("{}: start.file = \"{file}\"", loaded.at("start.file"));
+    let path = loaded.folder().join(&file);
+    match loaded.file.start.kind {
+        StartKind::State => Ok(Start::State(
+            Box::new(run_file::read_state(&path, &label)?),
+            label,
+        )),
+        StartKind::Xyz => {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| input(format!("{label}: cannot read {}: {e}", path.display())))?;
+            let shown = path.display().to_string();
+            let frame = loaded.file.start.frame.unwrap_or(-1);
+            let f = read_xyz_frame(&text, &shown, frame)
+                .map_err(|e| input_at("start.file", format!("{label}: {e}")))?;
+            if let Some(lx) = f.cell_x
+                && (lx - loaded.info.width).abs() > 1e-9 * loaded.info.width
+            {
+                return Err(input_at(
+                    "start.file",
+                    format!(
+                        "{label}: {shown}:{}: the cell is L_x = {lx}, the scene's box {}",
+                        f.line + 1,
+                        loaded.info.width
+                    ),
+                ));
+            }
+            let label = format!("{label} (frame at {shown}:{})", f.line);
+            Ok(Start::Xyz(f.configuration, label))
+        }
+        _ => Ok(Start::Scene),
+    }
+}
+
 /// Continues the run in `dir` from its checkpoint.
 pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<Outcome> {
     check_interval(opts.checkpoint_seconds)?;
@@ -184,7 +233,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         state.engine.time_origin + state.engine.local_time
     ));
     let sim = edisks_engine::restore(&loaded.scene, &state.engine, state.observables)
-        .map_err(|e| engine_error(e, &loaded, Some(&label)))?;
+        .map_err(|e| engine_error(e, &loaded, Some((&label, "state"))))?;
     let trajectory = match (&state.scene.output.trajectory, state.trajectory) {
         (Some(spec), Some(mark)) => Some(Trajectory::resume(dir, spec, mark)?),
         _ => None,
@@ -219,11 +268,12 @@ fn check_interval(s: Option<f64>) -> Result<()> {
 }
 
 /// Bad input found by the engine is exit 2; a failure of the run is exit 1.
-fn engine_error(e: EngineError, loaded: &LoadedScene, state_at: Option<&str>) -> RunError {
+fn engine_error(e: EngineError, loaded: &LoadedScene, start: Option<(&str, &str)>) -> RunError {
     match e {
         EngineError::Scene(se) => input_at(se.key(), format!("{}: {se}", loaded.at(se.key()))),
-        EngineError::State(m) if state_at.is_some() => {
-            input(format!("{}: state: {m}", state_at.unwrap_or_default()))
+        EngineError::State(m) if start.is_some() => {
+            let (at, what) = start.unwrap_or_default();
+            input_at("start.file", format!("{at}: {what}: {m}"))
         }
         // Without a state file, a bad state is the placement's doing.
         EngineError::State(m) | EngineError::Placement(m) => {

@@ -28,6 +28,7 @@
 //! ```
 
 mod checksum;
+pub mod configuration;
 pub mod csv;
 mod driver;
 pub mod envelope;
