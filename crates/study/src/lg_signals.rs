@@ -9,6 +9,8 @@
 //! reproducible); a crossing's is the shift of the crossing when the
 //! signal moves by 1σ, at least half the bracketing interval.
 
+use crate::keys::{HoleReading, Key};
+use crate::paper;
 use crate::phases::{Phases, Transition, cusps};
 use crate::points_data::SweepData;
 use crate::sweep_plan::splitmix64;
@@ -27,7 +29,7 @@ pub struct Signal {
 /// The hole readings whose fraction is a Λ_LG signal: those that read the
 /// condensed phase as nearly free of holes (docs/observables.md: at
 /// Λ = 175.4, w9 0.016 against raw 0.40 and 20-τ averaging 0.47).
-const HOLE_SIGNAL_READINGS: [&str; 1] = ["w9"];
+const HOLE_SIGNAL_READINGS: [HoleReading; 1] = [HoleReading::W9];
 
 /// Redraws of the points for a cusp's uncertainty.
 const DRAWS: usize = 400;
@@ -45,7 +47,7 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
             error,
         });
     }
-    let series = |key: &str, log: bool| -> Vec<(f64, f64, f64)> {
+    let series = |key: Key, log: bool| -> Vec<(f64, f64, f64)> {
         data.groups
             .iter()
             .map(|g| {
@@ -60,9 +62,13 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
             .collect()
     };
     for (key, log, name) in [
-        ("a_max", false, "second cusp of A_max(Λ)"),
-        ("mu", false, "second cusp of μ(Λ)"),
-        ("collision_rate", true, "second break of ln(collision rate)"),
+        (Key::AMax, false, "second cusp of A_max(Λ)"),
+        (Key::Mu, false, "second cusp of μ(Λ)"),
+        (
+            Key::CollisionRate,
+            true,
+            "second break of ln(collision rate)",
+        ),
     ] {
         if let Some((estimate, error)) = second_break(&series(key, log)) {
             out.push(Signal {
@@ -76,12 +82,13 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
     // mark holes filling half the box: the raw rule and the time-averaged
     // ones read 0.34-0.48 in CP already (the column mean is N_h), so their
     // crossing of 1/2 says nothing about holes.
-    for tag in HOLE_SIGNAL_READINGS {
-        if let Some((estimate, error)) =
-            crossing(&series(&format!("holes_fraction_{tag}"), false), 0.5)
-        {
+    for reading in HOLE_SIGNAL_READINGS {
+        if let Some((estimate, error)) = crossing(
+            &series(Key::HolesFraction(reading), false),
+            paper::HOLE_FRACTION_AT_LG,
+        ) {
             out.push(Signal {
-                name: format!("hole fraction reaches 1/2 ({tag} reading)"),
+                name: format!("hole fraction reaches 1/2 ({} reading)", reading.tag()),
                 estimate,
                 error,
             });

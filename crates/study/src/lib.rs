@@ -4,6 +4,7 @@
 //! Owns sweep files and their plans (points, seeds, replicas), the manifest
 //! that records a sweep, merging finished points into sweep.csv, the phase
 //! classification, the paper's numbers ([`paper`], and nowhere else), the
+//! names of the scalars it reads ([`keys`], typed), the
 //! reproduction report and its figures, and packing a study for a commit.
 //!
 //! Guarantees: a plan is a pure function of the sweep file and the base
@@ -16,6 +17,8 @@
 //! the files runs write.
 
 pub mod error;
+pub mod format;
+pub mod keys;
 pub mod lg_signals;
 pub mod manifest;
 pub mod markdown;

@@ -31,6 +31,8 @@
 //!   three-segment piecewise-linear fit of A_max(Lambda), and of mu, over
 //!   the grid (breaks at grid points, least squares).
 
+use crate::keys::Key;
+use crate::merge::Merged;
 use crate::points_data::{Group, SweepData};
 
 /// The three phases (and unknown).
@@ -96,7 +98,7 @@ pub struct Phases {
 }
 
 fn fluidized(g: &Group) -> Option<bool> {
-    let f = g.get("flatness_max");
+    let f = g.get(Key::FlatnessMax);
     if !f.mean.is_finite() {
         return None;
     }
@@ -105,8 +107,8 @@ fn fluidized(g: &Group) -> Option<bool> {
 }
 
 fn turbulent(g: &Group) -> Option<bool> {
-    let at = g.get("vx_corr_argmin_over_half").mean;
-    let min = g.get("vx_corr_min").mean;
+    let at = g.get(Key::VxCorrArgminOverHalf).mean;
+    let min = g.get(Key::VxCorrMin).mean;
     if !(at.is_finite() && min.is_finite()) {
         return None;
     }
@@ -131,7 +133,7 @@ pub fn replica_phases(g: &Group) -> Vec<Option<Phase>> {
                     .map(|(k, &(mean, error))| {
                         (
                             k.clone(),
-                            crate::merge::Merged {
+                            Merged {
                                 mean,
                                 error,
                                 count: 1,
@@ -192,7 +194,7 @@ pub fn classify(data: &SweepData) -> Phases {
         })
         .collect();
     let lam: Vec<f64> = gs.iter().map(|g| g.lambda).collect();
-    let f = |g: &Group| g.get("flatness_max");
+    let f = |g: &Group| g.get(Key::FlatnessMax);
     let cl = bracket(&fl).map(|(i, j)| {
         if j != i + 1 {
             return midpoint(lam[i], lam[j]);
@@ -220,7 +222,7 @@ pub fn classify(data: &SweepData) -> Phases {
         if j != i + 1 {
             return Some(midpoint(lam[i], lam[j]));
         }
-        let s = |g: &Group| g.get("vx_corr_argmin_over_half").mean;
+        let s = |g: &Group| g.get(Key::VxCorrArgminOverHalf).mean;
         let (a, b) = (s(&gs[i]), s(&gs[j]));
         if !(a.is_finite() && b.is_finite()) {
             return None;
@@ -248,7 +250,7 @@ pub fn classify(data: &SweepData) -> Phases {
         }
         best = best.max(r);
     }
-    let series = |key: &str| -> Vec<(f64, f64)> {
+    let series = |key: Key| -> Vec<(f64, f64)> {
         gs.iter()
             .map(|g| (g.lambda, g.get(key).mean))
             .filter(|p| p.0.is_finite() && p.1.is_finite())
@@ -258,8 +260,8 @@ pub fn classify(data: &SweepData) -> Phases {
         phase,
         cl,
         lg,
-        cusps_a: cusps(&series("a_max")),
-        cusps_mu: cusps(&series("mu")),
+        cusps_a: cusps(&series(Key::AMax)),
+        cusps_mu: cusps(&series(Key::Mu)),
         out_of_order,
     }
 }
@@ -398,12 +400,12 @@ mod tests {
         // one point; alone they differ.
         let run = |f: f64, replica: u32| {
             let scalars = [
-                ("flatness_max", (f, 1.0)),
-                ("vx_corr_argmin_over_half", (0.3, f64::NAN)),
-                ("vx_corr_min", (-0.05, 0.01)),
+                (Key::FlatnessMax, (f, 1.0)),
+                (Key::VxCorrArgminOverHalf, (0.3, f64::NAN)),
+                (Key::VxCorrMin, (-0.05, 0.01)),
             ]
             .into_iter()
-            .map(|(k, v)| (k.to_string(), v))
+            .map(|(k, v)| (k.name().into_owned(), v))
             .collect();
             Run {
                 entry: Entry {

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use crate::error::{Result, input};
+use crate::keys::{HoleReading, Key};
 use crate::manifest::{Entry, Manifest};
 use crate::merge::{Merged, merge};
 use crate::paper;
@@ -29,6 +30,13 @@ pub struct Run {
     pub scalars: BTreeMap<String, (f64, f64)>,
 }
 
+impl Run {
+    /// A scalar of this run, if it has it.
+    pub fn scalar(&self, key: Key) -> Option<(f64, f64)> {
+        self.scalars.get(key.name().as_ref()).copied()
+    }
+}
+
 /// The runs of one parameter value.
 #[derive(Clone, Debug)]
 pub struct Group {
@@ -44,8 +52,14 @@ pub struct Group {
 
 impl Group {
     /// A merged scalar (NaN if absent).
-    pub fn get(&self, key: &str) -> Merged {
-        self.merged.get(key).copied().unwrap_or(Merged {
+    pub fn get(&self, key: Key) -> Merged {
+        self.get_named(&key.name())
+    }
+
+    /// A merged scalar by its name, for the names a run's scene chooses
+    /// (the readings of h, [`crate::keys::SurfaceQuantity`]); NaN if absent.
+    pub fn get_named(&self, name: &str) -> Merged {
+        self.merged.get(name).copied().unwrap_or(Merged {
             mean: f64::NAN,
             error: f64::NAN,
             count: 0,
@@ -123,7 +137,7 @@ pub fn load(dir: &Path) -> Result<SweepData> {
         // A sweep over box.width gives each point its own L_x.
         derived(&folder, point_width(&summary, manifest.width), &mut scalars);
         let lambda = lambda_of(&summary);
-        scalars.insert("lambda".into(), (lambda, f64::NAN));
+        scalars.insert(Key::Lambda.name().into_owned(), (lambda, f64::NAN));
         let run = Run {
             entry: e.clone(),
             dir: folder,
@@ -221,10 +235,10 @@ pub fn flatten(s: &Value) -> BTreeMap<String, (f64, f64)> {
         }
     }
     for (k, v) in [
-        ("wall_seconds_total", &s["total"]["wall_seconds"]),
-        ("production_wall_seconds", &s["production"]["wall_seconds"]),
+        (Key::WallSecondsTotal, &s["total"]["wall_seconds"]),
+        (Key::ProductionWallSeconds, &s["production"]["wall_seconds"]),
     ] {
-        out.insert(k.to_string(), (num(v), f64::NAN));
+        out.insert(k.name().into_owned(), (num(v), f64::NAN));
     }
     out
 }
@@ -233,18 +247,28 @@ pub fn flatten(s: &Value) -> BTreeMap<String, (f64, f64)> {
 /// (phase rule), the longest hole lifetime (Sec. IV.C).
 fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
     // C(R) of raw v_x (the paper's) and of v_x less the layer's mean (ours).
-    for (file, prefix) in [
-        ("vx_correlation.csv", "vx_corr"),
-        ("vx_correlation_relative.csv", "vx_corr_rel"),
+    for (file, keys) in [
+        (
+            "vx_correlation.csv",
+            [Key::VxCorrHalf, Key::VxCorrMin, Key::VxCorrArgminOverHalf],
+        ),
+        (
+            "vx_correlation_relative.csv",
+            [
+                Key::VxCorrRelHalf,
+                Key::VxCorrRelMin,
+                Key::VxCorrRelArgminOverHalf,
+            ],
+        ),
     ] {
         if let Some(t) = Table::read_opt(&folder.join(file)) {
-            correlation_scalars(&t, width, prefix, out);
+            correlation_scalars(&t, width, keys, out);
         }
     }
     // p with the paper's shape held, from the measured f(H_fmax): the
     // weight at which the held law has that flatness (our reading of
     // "fitted by changing p"); its error from f's by the two-sided change.
-    if let Some(&(f, fe)) = out.get("flatness_max") {
+    if let Some(&(f, fe)) = out.get(Key::FlatnessMax.name().as_ref()) {
         let (x0, beta) = (paper::HELD_X0_OVER_SIGMA_G, paper::HELD_BETA);
         if let Some(p) = weight_for_flatness(x0, beta, f) {
             let up = weight_for_flatness(x0, beta, f + fe);
@@ -254,7 +278,7 @@ fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
                 (Some(x), None) | (None, Some(x)) => (x - p).abs(),
                 (None, None) => f64::NAN,
             };
-            out.insert("p_from_flatness".into(), (p, err));
+            out.insert(Key::PFromFlatness.name().into_owned(), (p, err));
         }
     }
     if let Some(t) = Table::read_opt(&folder.join("hole_lifetimes.csv"))
@@ -266,10 +290,10 @@ fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
             .filter(|(_, n)| **n > 0.0)
             .map(|(l, _)| *l)
             .fold(f64::NAN, f64::max);
-        out.insert("hole_lifetime_max".into(), (max, f64::NAN));
+        out.insert(Key::HoleLifetimeMax.name().into_owned(), (max, f64::NAN));
     }
     if let Some(t) = Table::read_opt(&folder.join("holes_pattern.csv"))
-        && let Some(&(threshold, _)) = out.get("holes_threshold")
+        && let Some(&(threshold, _)) = out.get(Key::HolesThreshold.name().as_ref())
     {
         hole_readings(&t, width, threshold, out);
     }
@@ -281,17 +305,17 @@ fn derived(folder: &Path, width: f64, out: &mut BTreeMap<String, (f64, f64)>) {
 /// ours, counts averaged over 20 or 48 τ with a split ending the hole
 /// (the paper: clusters dividing a hole shorten its life), and the same
 /// over 20 τ with runs narrower than 3 columns dropped.
-pub const HOLE_READINGS: [(&str, usize, f64, bool); 5] = [
-    ("raw", 1, 0.0, false),
-    ("w9", 9, 0.0, false),
-    ("t20s", 1, 20.0, true),
-    ("t48s", 1, 48.0, true),
-    ("w3t20s", 3, 20.0, true),
+pub const HOLE_READINGS: [(HoleReading, usize, f64, bool); 5] = [
+    (HoleReading::Raw, 1, 0.0, false),
+    (HoleReading::W9, 9, 0.0, false),
+    (HoleReading::T20s, 1, 20.0, true),
+    (HoleReading::T48s, 1, 48.0, true),
+    (HoleReading::W3t20s, 3, 20.0, true),
 ];
 
 /// Each of [`HOLE_READINGS`] on a stored pattern (`time, x, count` rows,
-/// the columns of one time together): `holes_fraction_<tag>`,
-/// `holes_count_<tag>`, `hole_lifetime_mean_<tag>`, `hole_lifetime_max_<tag>`
+/// the columns of one time together): [`Key::HolesFraction`],
+/// [`Key::HolesCount`], [`Key::HoleLifetimeMeanOf`], [`Key::HoleLifetimeMaxOf`]
 /// (completed holes only), over the pattern's span.
 fn hole_readings(t: &Table, width: f64, threshold: f64, out: &mut BTreeMap<String, (f64, f64)>) {
     let (Some(time), Some(count)) = (t.col("time"), t.col("count")) else {
@@ -304,7 +328,7 @@ fn hole_readings(t: &Table, width: f64, threshold: f64, out: &mut BTreeMap<Strin
     let samples = time.len() / n_x;
     let dt = (time[(samples - 1) * n_x] - time[0]) / (samples - 1) as f64;
     let counts: Vec<u32> = count.iter().map(|&c| c.max(0.0) as u32).collect();
-    for (tag, min_width, window, split_ends) in HOLE_READINGS {
+    for (reading, min_width, window, split_ends) in HOLE_READINGS {
         let spec = HolesSpec {
             min_width,
             window: ((window / dt).round() as usize).max(1),
@@ -317,31 +341,33 @@ fn hole_readings(t: &Table, width: f64, threshold: f64, out: &mut BTreeMap<Strin
         }
         let mut e = BTreeMap::new();
         h.estimates_into(&mut e);
-        let pair = |k: &str| {
-            e.get(k)
+        // The in-run reading's names, here for the pattern read again.
+        let pair = |k: Key| {
+            e.get(k.name().as_ref())
                 .map_or((f64::NAN, f64::NAN), |x| (x.value, x.error))
         };
-        out.insert(format!("holes_fraction_{tag}"), pair("holes_fraction_mean"));
-        out.insert(format!("holes_count_{tag}"), pair("holes_count_mean"));
-        out.insert(
-            format!("hole_lifetime_mean_{tag}"),
-            pair("hole_lifetime_mean"),
+        let mut put = |k: Key, v| out.insert(k.name().into_owned(), v);
+        put(Key::HolesFraction(reading), pair(Key::HolesFractionMean));
+        put(Key::HolesCount(reading), pair(Key::HolesCountMean));
+        put(
+            Key::HoleLifetimeMeanOf(reading),
+            pair(Key::HoleLifetimeMean),
         );
         let max = h
             .lifetime_histogram()
             .keys()
             .next_back()
             .map_or(f64::NAN, |&k| k as f64 * dt);
-        out.insert(format!("hole_lifetime_max_{tag}"), (max, f64::NAN));
+        put(Key::HoleLifetimeMaxOf(reading), (max, f64::NAN));
     }
 }
 
 /// C(L_x/2)/C(0), the minimum over 0 < R <= L_x/2 and where it lies, as
-/// `<prefix>_half`, `<prefix>_min`, `<prefix>_argmin_over_half`.
+/// the three `keys` (half, min, argmin over half).
 fn correlation_scalars(
     t: &Table,
     width: f64,
-    prefix: &str,
+    [half, min, argmin]: [Key; 3],
     out: &mut BTreeMap<String, (f64, f64)>,
 ) {
     let (Some(r), Some(c), Some(ce), Some(cn)) = (
@@ -359,7 +385,7 @@ fn correlation_scalars(
         return;
     }
     let last = r.len() - 1;
-    out.insert(format!("{prefix}_half"), (cn[last], ce[last] / c0));
+    out.insert(half.name().into_owned(), (cn[last], ce[last] / c0));
     if let Some((i, _)) = cn
         .iter()
         .enumerate()
@@ -367,11 +393,8 @@ fn correlation_scalars(
         .filter(|(_, v)| v.is_finite())
         .min_by(|a, b| a.1.total_cmp(b.1))
     {
-        out.insert(format!("{prefix}_min"), (cn[i], ce[i] / c0));
-        out.insert(
-            format!("{prefix}_argmin_over_half"),
-            (r[i] / (width / 2.0), f64::NAN),
-        );
+        out.insert(min.name().into_owned(), (cn[i], ce[i] / c0));
+        out.insert(argmin.name().into_owned(), (r[i] / (width / 2.0), f64::NAN));
     }
 }
 
@@ -394,7 +417,36 @@ fn reaches_half_width(r: &[f64], width: f64) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::{point_width, reaches_half_width};
+    use super::{flatten, load, point_width, reaches_half_width};
+    use crate::keys::{Key, Source};
+    use std::collections::BTreeSet;
+    use std::path::Path;
+
+    /// The committed 100k-collision study (a packed sweep folder).
+    fn paper_100k() -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/paper-100k")
+    }
+
+    #[test]
+    fn every_key_the_study_reads_is_in_a_real_study() {
+        // Summary keys from summary.json alone; derived ones once the
+        // folder is read as a sweep (some only at some Λ: p from f needs
+        // f above the stretched law's own, so over all points).
+        let data = load(&paper_100k()).unwrap();
+        let mut flat = BTreeSet::new();
+        let mut read = BTreeSet::new();
+        for r in data.groups.iter().flat_map(|g| &g.runs) {
+            flat.extend(flatten(&r.summary).into_keys());
+            read.extend(r.scalars.keys().cloned());
+        }
+        for k in Key::all() {
+            let name = k.name().into_owned();
+            match k.source() {
+                Source::Summary => assert!(flat.contains(&name), "{name} not in summary.json"),
+                Source::Derived => assert!(read.contains(&name), "{name} not derived"),
+            }
+        }
+    }
 
     /// The R column of a correlation table: the self row, then bin centres.
     fn centres(bins: usize, dr: f64) -> Vec<f64> {

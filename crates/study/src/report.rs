@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use edisks_run::envelope::write_atomic;
 
 use crate::error::{Result, StudyError};
+use crate::keys::Key;
 use crate::phases::{self, Phases};
 use crate::plot::{Figure, figures};
 use crate::points_data::{self, SweepData};
@@ -110,7 +111,7 @@ pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
         .groups
         .iter()
         .flat_map(|g| g.merged.keys())
-        .filter(|k| k.as_str() != "lambda")
+        .filter(|k| **k != Key::Lambda.name())
         .collect();
     let mut s = format!("{},lambda,phase,replicas", data.manifest.sweep.param);
     for k in &keys {
@@ -127,7 +128,7 @@ pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
             g.runs.len()
         );
         for k in &keys {
-            let m = g.get(k);
+            let m = g.get_named(k);
             let _ = write!(s, ",{},{}", cell(m.mean), cell(m.error));
         }
         s.push('\n');

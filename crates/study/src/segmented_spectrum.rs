@@ -5,7 +5,7 @@
 
 use edisks_observables::structure_factor::{StructureFactor, StructureFactorSpec};
 
-use crate::markdown::num_err;
+use crate::format::num_err;
 use crate::table::Table;
 
 /// What the segment average of one pattern shows, for the report.

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use edisks::run::{Options, Outcome, Silent};
 use edisks::study::manifest::Manifest;
 use edisks::study::sweep_spec::SweepSpec;
+use edisks::study::keys::Key;
 use edisks::study::{phases, points_data, sweep_plan};
 
 type Error = Box<dyn std::error::Error>;
@@ -71,7 +72,7 @@ fn sweep(out: &Path, lambdas: &[f64], collisions: u32) -> Result<Vec<(f64, Strin
         .groups
         .iter()
         .zip(&phases.phase)
-        .map(|(g, p)| (g.lambda, p.name().to_string(), g.get("mu").mean))
+        .map(|(g, p)| (g.lambda, p.name().to_string(), g.get(Key::Mu).mean))
         .collect())
 }
 

@@ -3,9 +3,10 @@
 //! Each figure is returned with its name; a figure whose data are missing
 //! (a Lambda not in the sweep, a measurement not switched on) is left out.
 
+use super::figure::{Figure, Panel};
 use super::xy::{Kind, Series, XyPanel};
-use super::{Figure, Panel};
-use crate::paper;
+use crate::keys::Key;
+use crate::paper::{self, lambda};
 use crate::phases::{Phase, Phases};
 use crate::points_data::SweepData;
 
@@ -15,7 +16,7 @@ pub use super::runs_figs::run_figures;
 pub const LAMBDA: &str = "Λ = kT_w/(m g d)";
 
 /// (Lambda, mean, error) of a merged scalar over the sweep.
-pub fn column(data: &SweepData, key: &str) -> Vec<(f64, f64, f64)> {
+pub fn column(data: &SweepData, key: Key) -> Vec<(f64, f64, f64)> {
     data.groups
         .iter()
         .map(|g| {
@@ -97,7 +98,7 @@ pub fn rate_fit(data: &SweepData, phases: &Phases, phase: Phase) -> Option<(f64,
         .iter()
         .zip(&phases.phase)
         .filter(|(_, ph)| **ph == phase)
-        .map(|(g, _)| (g.lambda, g.get("collision_rate").mean))
+        .map(|(g, _)| (g.lambda, g.get(Key::CollisionRate).mean))
         .filter(|p| p.1 > 0.0)
         .map(|(x, y)| (x, y.ln()))
         .collect();
@@ -115,17 +116,22 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     let mut out: Vec<Figure> = Vec::new();
 
     // Fig. 1: A_max and mu.
-    let a = column(data, "a_max");
-    let mu = column(data, "mu");
+    let a = column(data, Key::AMax);
+    let mu = column(data, Key::Mu);
     if !a.is_empty() {
         let mut pa = xy(
             "Fig. 1: maximum packing fraction",
             "A_max",
             vec![
                 Series::new("A_max (ours)", Kind::LinePoints, 0, a),
-                vline(cl, (0.0, 1.0), "paper Λ_CL = 188.7, Λ_LG = 357.1"),
+                vline(cl, (0.0, 1.0), &format!("paper Λ_CL = {cl}, Λ_LG = {lg}")),
                 vline(lg, (0.0, 1.0), ""),
-                Series::xy("paper A(357.1) ≈ 0.48", Kind::Points, 1, &[(lg, 0.48)]),
+                Series::xy(
+                    format!("paper A({lg}) ≈ {}", paper::A_AT_LG.value),
+                    Kind::Points,
+                    1,
+                    &[(lg, paper::A_AT_LG.value)],
+                ),
             ],
         );
         pa.y_range = Some((0.0, 1.0));
@@ -145,7 +151,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     }
 
     // Fig. 3: collision rate, log-linear, with exponential fits.
-    let rate = column(data, "collision_rate");
+    let rate = column(data, Key::CollisionRate);
     if !rate.is_empty() {
         let mut s = vec![Series::new("C_total/T_total (ours)", Kind::Points, 0, rate)];
         for (ph, col) in [(Phase::Lfp, 1), (Phase::Gtp, 2)] {
@@ -172,7 +178,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     }
 
     // Fig. 5: f(H_fmax) with lines at 3 and 6.
-    let f = column(data, "flatness_max");
+    let f = column(data, Key::FlatnessMax);
     if !f.is_empty() {
         // From 0, so that the reference lines at 3 and 6 are in view.
         let top = f
@@ -187,7 +193,12 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
                 Series::new("f(H_fmax) (ours)", Kind::LinePoints, 0, f),
                 hline(3.0, span, "Gaussian f = 3, exponential f = 6"),
                 hline(6.0, span, ""),
-                Series::xy("paper f(250) ≈ 19.0", Kind::Points, 1, &[(250.0, 19.0)]),
+                Series::xy(
+                    format!("paper f({}) ≈ {:.1}", lambda::LFP, paper::F_250.value),
+                    Kind::Points,
+                    1,
+                    &[(lambda::LFP, paper::F_250.value)],
+                ),
             ],
         );
         p.x_range = Some(span);
@@ -196,14 +207,20 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     }
 
     // Fig. 7: weight p of the stretched component.
-    let p_fixed = column(data, "fit_fixed_p");
+    let p_fixed = column(data, Key::FitFixedP);
+    let p250 = (lambda::LFP, paper::P_250.value);
+    let p476 = (lambda::P_GTP, paper::P_476.value);
     if !p_fixed.is_empty() {
         let mut p = xy(
             "Fig. 7: weight p of the stretched exponential",
             "p",
             vec![
                 Series::new(
-                    "p, x0/σ_G = 1.7 and β = 0.85 held (ours)",
+                    format!(
+                        "p, x0/σ_G = {} and β = {} held (ours)",
+                        paper::HELD_X0_OVER_SIGMA_G,
+                        paper::HELD_BETA
+                    ),
                     Kind::LinePoints,
                     0,
                     p_fixed,
@@ -212,21 +229,25 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
                     "p, all four free (ours)",
                     Kind::Points,
                     2,
-                    column(data, "fit_p"),
+                    column(data, Key::FitP),
                 ),
                 Series::new(
                     "p, shape held, from f(H_fmax) (our reading of the paper's)",
                     Kind::LinePoints,
                     3,
-                    column(data, "p_from_flatness"),
+                    column(data, Key::PFromFlatness),
                 ),
                 Series::xy(
-                    "paper: 0.25 (250), 0.49 (476.2)",
+                    format!("paper: {} ({}), {} ({})", p250.1, p250.0, p476.1, p476.0),
                     Kind::Points,
                     1,
-                    &[(250.0, 0.25), (476.2, 0.49)],
+                    &[p250, p476],
                 ),
-                hline(0.5, span, "paper plateau p ≈ 0.5"),
+                hline(
+                    paper::P_PLATEAU.value,
+                    span,
+                    &format!("paper plateau p ≈ {}", paper::P_PLATEAU.value),
+                ),
             ],
         );
         p.y_range = Some((0.0, 1.0));
@@ -236,13 +257,13 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
     }
 
     // Fig. 8: H_fmax and H_Amax.
-    let hf = column(data, "h_fmax");
+    let hf = column(data, Key::HFmax);
     if !hf.is_empty() {
         let mut p = xy(
             "Fig. 8: heights of the maxima",
             "height (d)",
             vec![
-                Series::new("H_Amax", Kind::LinePoints, 0, column(data, "h_amax")),
+                Series::new("H_Amax", Kind::LinePoints, 0, column(data, Key::HAmax)),
                 Series::new("H_fmax", Kind::LinePoints, 1, hf),
                 vline(cl, (0.0, 30.0), "paper Λ_CL"),
             ],
@@ -260,7 +281,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
         .map(|(i, _)| i)
         .collect();
     if !cp.is_empty() {
-        let pick = |key: &str| -> Vec<(f64, f64, f64)> {
+        let pick = |key: Key| -> Vec<(f64, f64, f64)> {
             cp.iter()
                 .map(|&i| {
                     let g = &data.groups[i];
@@ -277,14 +298,21 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
             "Fig. 9: packing fractions in CP",
             "packing fraction",
             vec![
-                Series::new("A_max", Kind::LinePoints, 0, pick("a_max")),
+                Series::new("A_max", Kind::LinePoints, 0, pick(Key::AMax)),
                 Series::new(
                     "A(H_fmax)",
                     Kind::LinePoints,
                     1,
-                    pick("packing_fraction_at_h_fmax"),
+                    pick(Key::PackingFractionAtHFmax),
                 ),
-                hline(0.7, (lo, hi), "paper: A(H_fmax) ≈ 0.7 (Alder point)"),
+                hline(
+                    paper::A_HFMAX_CP.value,
+                    (lo, hi),
+                    &format!(
+                        "paper: A(H_fmax) ≈ {} (Alder point)",
+                        paper::A_HFMAX_CP.value
+                    ),
+                ),
             ],
         );
         p.y_range = Some((0.5, 1.0));
@@ -294,7 +322,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
 
     // Fig. 14 companion: the S(k, omega) peak frequency and the surface
     // roughness in CP (critical slowing down, large fluctuations).
-    let om = column(data, "sk_omega_peak_omega");
+    let om = column(data, Key::SkOmegaPeakOmega);
     if !om.is_empty() {
         let mut p1 = xy(
             "S(k, ω) peak frequency (CP)",
@@ -302,10 +330,14 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
             vec![
                 Series::new("ω_max (ours)", Kind::LinePoints, 0, om),
                 Series::xy(
-                    "paper ω ≈ 0.0065 at 188.6",
+                    format!(
+                        "paper ω ≈ {} at {}",
+                        paper::SK_PEAK_OMEGA.value,
+                        lambda::SK_PAPER
+                    ),
                     Kind::Points,
                     1,
-                    &[(188.6, 0.0065)],
+                    &[(lambda::SK_PAPER, paper::SK_PEAK_OMEGA.value)],
                 ),
             ],
         );
@@ -318,13 +350,13 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
                     "k_max (ours)",
                     Kind::LinePoints,
                     0,
-                    column(data, "sk_omega_peak_k"),
+                    column(data, Key::SkOmegaPeakK),
                 ),
                 Series::xy(
-                    "paper k ≈ 2π/(L_x/2) at 188.6",
+                    format!("paper k ≈ 2π/(L_x/2) at {}", lambda::SK_PAPER),
                     Kind::Points,
                     1,
-                    &[(188.6, 4.0 * std::f64::consts::PI / data.width())],
+                    &[(lambda::SK_PAPER, 4.0 * std::f64::consts::PI / data.width())],
                 ),
             ],
         );
@@ -336,7 +368,7 @@ pub fn sweep_figures(data: &SweepData, phases: &Phases) -> Vec<Figure> {
                 "ours",
                 Kind::LinePoints,
                 2,
-                column(data, "surface_height_rms"),
+                column(data, Key::SurfaceHeightRms),
             )],
         );
         out.push(figure("fig14b-surface-peak", vec![p1, pk, p2], 3));

@@ -7,8 +7,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::style::{self, pe, title_style};
 use super::xy::tick;
-use super::{pe, style, title_style};
 use crate::error::Result;
 
 /// A field `values[row * nx + col]`, row = time index.

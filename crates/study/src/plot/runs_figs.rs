@@ -7,8 +7,13 @@ use std::path::Path;
 
 use edisks_observables::TwoComponent;
 
+use super::arrows::ArrowPanel;
+use super::disks::DiskPanel;
+use super::figure::{Figure, Panel};
+use super::heat::HeatPanel;
 use super::xy::{Kind, Series, XyPanel};
-use super::{ArrowPanel, DiskPanel, Figure, HeatPanel, Panel};
+use crate::keys::Key;
+use crate::paper::{self, lambda};
 use crate::points_data::{Group, SweepData};
 use crate::table::Table;
 
@@ -78,7 +83,10 @@ fn gaussian_centre(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
 
 fn fig04(data: &SweepData) -> Option<Figure> {
     let mut s = Vec::new();
-    for (i, l) in [181.8, 250.0, 666.7].into_iter().enumerate() {
+    for (i, l) in [lambda::CP, lambda::LFP, lambda::GTP]
+        .into_iter()
+        .enumerate()
+    {
         let Some(t) = data.at_lambda(l).and_then(|g| table(g, "vx_pdf_hamax.csv")) else {
             continue;
         };
@@ -132,7 +140,10 @@ pub fn pdf_sigma(v: &[f64], p: &[f64]) -> f64 {
 
 fn fig06(data: &SweepData) -> Option<Figure> {
     let mut panels = Vec::new();
-    for (l, paper_p) in [(250.0, 0.25), (476.2, 0.49)] {
+    for (l, paper_p) in [
+        (lambda::LFP, paper::P_250.value),
+        (lambda::P_GTP, paper::P_476.value),
+    ] {
         let Some(g) = data.at_lambda(l) else { continue };
         let Some(t) = table(g, "vx_pdf_fit.csv") else {
             continue;
@@ -152,9 +163,9 @@ fn fig06(data: &SweepData) -> Option<Figure> {
                 .collect()
         };
         let paper = TwoComponent {
-            sigma_g: 0.048,
-            x0_over_sigma_g: 1.7,
-            beta: 0.85,
+            sigma_g: paper::SIGMA_G_250.value,
+            x0_over_sigma_g: paper::HELD_X0_OVER_SIGMA_G,
+            beta: paper::HELD_BETA,
             p: paper_p,
         };
         // The paper's curve in the paper's own scaling: its sigma.
@@ -163,7 +174,7 @@ fn fig06(data: &SweepData) -> Option<Figure> {
             .map(|i| -6.0 + 12.0 * i as f64 / 400.0)
             .map(|x| (x, paper.density(x * ps) * ps))
             .collect();
-        let fp = g.get("fit_fixed_p").mean;
+        let fp = g.get(Key::FitFixedP).mean;
         let p = XyPanel {
             title: format!("Fig. 6: {}, PDF at H_Amax and fits", lam(l)),
             x_label: "v_x / σ".into(),
@@ -175,7 +186,11 @@ fn fig06(data: &SweepData) -> Option<Figure> {
                 Series::xy("ours", Kind::Points, 0, &scaled(&pdf)),
                 Series::xy("fit, all free", Kind::Line, 2, &scaled(&fit)),
                 Series::xy(
-                    format!("fit, p = {fp:.3} (x0/σ_G = 1.7, β = 0.85)"),
+                    format!(
+                        "fit, p = {fp:.3} (x0/σ_G = {}, β = {})",
+                        paper::HELD_X0_OVER_SIGMA_G,
+                        paper::HELD_BETA
+                    ),
                     Kind::Line,
                     1,
                     &scaled(&fixed),
@@ -209,10 +224,7 @@ pub fn paper_sigma(t: &TwoComponent) -> f64 {
 
 fn fig10(data: &SweepData) -> Option<Figure> {
     let mut s = Vec::new();
-    for (i, l) in [175.4, 200.0, 250.0, 333.3, 400.0, 666.7]
-        .into_iter()
-        .enumerate()
-    {
+    for (i, l) in lambda::CORRELATION.into_iter().enumerate() {
         let Some(t) = data
             .at_lambda(l)
             .and_then(|g| table(g, "vx_correlation.csv"))
@@ -290,13 +302,13 @@ fn windowed(t: &Table, dt: f64) -> Vec<(f64, f64)> {
 
 fn fig13(data: &SweepData) -> Option<Figure> {
     let mut panels = Vec::new();
-    for l in [25.0, 175.4] {
+    for l in [lambda::BED, lambda::CP_II] {
         let Some(g) = data.at_lambda(l) else { continue };
         let Some(t) = table(g, "current.csv") else {
             continue;
         };
-        let n = g.first().summary["n"].as_f64().unwrap_or(f64::NAN);
-        let rate = g.get("collision_rate").mean;
+        let n = g.first().scalar(Key::N).map_or(f64::NAN, |v| v.0);
+        let rate = g.get(Key::CollisionRate).mean;
         // The paper's window N / rate, but never shorter than the
         // sampling interval (dense beds collide ~15,000 times per tau).
         let dt_sample = g.first().summary["scene"]["run"]["sample_interval"]
@@ -387,7 +399,7 @@ fn grid(
 
 fn fig14(data: &SweepData) -> Option<Figure> {
     let mut panels = Vec::new();
-    for l in [25.0, 100.0, 188.7] {
+    for l in [lambda::BED, lambda::CP_SURFACE, lambda::SURFACE] {
         let Some(g) = data.at_lambda(l) else { continue };
         let Some(t) = table(g, "surface_pattern.csv") else {
             continue;
@@ -435,7 +447,7 @@ pub fn hole_figure(data: &SweepData, name: &str, fig_no: u32, lambdas: &[f64]) -
 }
 
 fn fig15(data: &SweepData) -> Option<Figure> {
-    hole_figure(data, "fig15-hole-pattern", 15, &[200.0, 250.0, 454.5])
+    hole_figure(data, "fig15-hole-pattern", 15, &lambda::HOLES)
 }
 
 /// Positions (x wrapped) of a displacement table at its end, and at its
@@ -459,7 +471,7 @@ fn positions(t: &Table, width: f64, at_end: bool) -> Vec<(f64, f64)> {
 
 fn fig02(data: &SweepData) -> Vec<Figure> {
     let mut out = Vec::new();
-    for (tag, l) in [("a", 181.8), ("b", 250.0), ("c", 666.7)] {
+    for (tag, l) in [("a", lambda::CP), ("b", lambda::LFP), ("c", lambda::GTP)] {
         let Some(g) = data.at_lambda(l) else { continue };
         let dir = &g.first().dir;
         let mut panels = Vec::new();
@@ -594,28 +606,25 @@ fn arrow_panel(data: &SweepData, l: f64, t: f64, fig_no: &str, relative: bool) -
 
 fn fig11_12(data: &SweepData) -> Vec<Figure> {
     let mut out = Vec::new();
-    let p11: Vec<Panel> = [100.0, 200.0, 300.0, 400.0]
+    let p11: Vec<Panel> = lambda::BED_TIMES
         .into_iter()
-        .filter_map(|t| arrow_panel(data, 25.0, t, "11", false))
+        .filter_map(|t| arrow_panel(data, lambda::BED, t, "11", false))
         .collect();
     if !p11.is_empty() {
         out.push(fig("fig11-displacement", p11, 1, (1000, 320)));
     }
-    let p11b: Vec<Panel> = [100.0, 200.0, 300.0, 400.0]
+    let p11b: Vec<Panel> = lambda::BED_TIMES
         .into_iter()
-        .filter_map(|t| arrow_panel(data, 25.0, t, "11", true))
+        .filter_map(|t| arrow_panel(data, lambda::BED, t, "11", true))
         .collect();
     if !p11b.is_empty() {
         out.push(fig("fig11b-displacement-relative", p11b, 1, (1000, 320)));
     }
-    let p12: Vec<Panel> = [
-        (175.4, 150.0, "12a"),
-        (250.0, 50.0, "12b"),
-        (400.0, 50.0, "12c"),
-    ]
-    .into_iter()
-    .filter_map(|(l, t, n)| arrow_panel(data, l, t, n, false))
-    .collect();
+    let p12: Vec<Panel> = lambda::DISPLACEMENTS
+        .into_iter()
+        .zip(["12a", "12b", "12c"])
+        .filter_map(|((l, t), n)| arrow_panel(data, l, t, n, false))
+        .collect();
     if !p12.is_empty() {
         out.push(fig("fig12-displacement", p12, 1, (1000, 320)));
     }

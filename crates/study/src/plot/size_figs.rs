@@ -5,11 +5,16 @@
 
 use edisks_observables::TwoComponent;
 
+use super::figure::{Figure, Panel};
 use super::runs_figs::{hole_figure, paper_sigma, pdf_sigma};
 use super::xy::{Kind, Series, XyPanel};
-use super::{Figure, Panel};
+use crate::paper::{self, lambda};
 use crate::points_data::SweepData;
 use crate::table::Table;
+
+/// The paper's two β of the fit at Λ = 250: N_w = 200 and (its text's)
+/// N_w = 400.
+const BETAS: [f64; 2] = [paper::HELD_BETA, paper::BETA_400_TEXT];
 
 /// Figs. 16 and 17 from the main sweep and the size sweeps (none: no
 /// figures).
@@ -20,7 +25,7 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
     }
     let mut s = Vec::new();
     for (i, d) in std::iter::once(main).chain(sizes).enumerate() {
-        let Some(g) = d.at_lambda(250.0) else {
+        let Some(g) = d.at_lambda(lambda::LFP) else {
             continue;
         };
         let Some(t) = Table::read_opt(&g.first().dir.join("vx_pdf_hamax.csv")) else {
@@ -45,13 +50,14 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
     }
     // The paper's curves take the colours after those of the sizes.
     let first = s.len();
-    for (k, beta) in [0.85, 0.82].into_iter().enumerate() {
+    let p = paper::P_250.value;
+    for (k, beta) in BETAS.into_iter().enumerate() {
         let col = first + k;
         let law = TwoComponent {
-            sigma_g: 0.048,
-            x0_over_sigma_g: 1.7,
+            sigma_g: paper::SIGMA_G_250.value,
+            x0_over_sigma_g: paper::HELD_X0_OVER_SIGMA_G,
             beta,
-            p: 0.25,
+            p,
         };
         let ps = paper_sigma(&law);
         let curve: Vec<(f64, f64)> = (0..=400)
@@ -59,7 +65,7 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
             .map(|x| (x, law.density(x * ps) * ps))
             .collect();
         s.push(Series::xy(
-            format!("paper's fit, β = {beta}, p = 0.25"),
+            format!("paper's fit, β = {beta}, p = {p}"),
             Kind::Line,
             col,
             &curve,
@@ -72,7 +78,8 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
             .collect();
         let p = XyPanel {
             title: format!(
-                "Fig. 16: Λ = 250, v_x PDF at H_Amax, N_w = {}",
+                "Fig. 16: Λ = {}, v_x PDF at H_Amax, N_w = {}",
+                lambda::LFP,
                 widths.join(", ")
             ),
             x_label: "v_x / σ".into(),
@@ -96,7 +103,7 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
             size,
             &format!("fig17-hole-pattern-{:.0}", size.width()),
             17,
-            &[200.0, 250.0, 333.3, 454.5, 588.2, 833.3],
+            &lambda::SIZE_HOLES,
         ));
     }
     out
@@ -106,20 +113,21 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
 /// weight p for the paper's beta = 0.85 and 0.82 (x0/sigma_G = 1.7), in
 /// the colours of the main panel's curves (from `first_colour`).
 fn flatness_inset(first_colour: usize) -> XyPanel {
-    let series = [0.85, 0.82]
+    let x0 = paper::HELD_X0_OVER_SIGMA_G;
+    let series = BETAS
         .into_iter()
         .enumerate()
         .map(|(k, beta)| {
             let col = first_colour + k;
             let pts: Vec<(f64, f64)> = (1..=100)
                 .map(|i| i as f64 / 100.0)
-                .map(|p| (p, edisks_observables::flatness(1.7, beta, p)))
+                .map(|p| (p, edisks_observables::flatness(x0, beta, p)))
                 .collect();
             Series::xy(format!("β = {beta}"), Kind::Line, col, &pts)
         })
         .collect();
     XyPanel {
-        title: "Fig. 16 inset: flatness of the two-component law, x0/σ_G = 1.7".into(),
+        title: format!("Fig. 16 inset: flatness of the two-component law, x0/σ_G = {x0}"),
         x_label: "p".into(),
         y_label: "f".into(),
         series,

@@ -1,10 +1,14 @@
-//! Fonts, sizes and colours shared by every figure. The font is DejaVu Sans,
+//! Fonts, sizes, colours and the title style shared by every panel (and
+//! plotters' errors as ours). The font is DejaVu Sans,
 //! embedded (crates/study/assets, with its licence), so figures look the same
 //! on any machine and need no system fonts.
 
 use std::sync::Once;
 
-use plotters::style::{FontStyle, RGBColor, register_font};
+use plotters::prelude::IntoFont;
+use plotters::style::{FontStyle, RGBColor, TextStyle, register_font};
+
+use crate::error::StudyError;
 
 /// The family name figures ask for.
 pub const FONT: &str = "sans-serif";
@@ -69,4 +73,14 @@ pub fn colormap(t: f64) -> RGBColor {
     let (a, b) = (A[i], A[i + 1]);
     let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// A panel title in the shared style.
+pub fn title_style() -> TextStyle<'static> {
+    (FONT, TITLE).into_font().into()
+}
+
+/// Turns a plotters error into ours.
+pub fn pe<E: std::fmt::Debug>(e: E) -> StudyError {
+    StudyError::Draw(format!("{e:?}"))
 }

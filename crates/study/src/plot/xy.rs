@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 
-use super::{pe, style, title_style};
+use super::style::{self, pe, title_style};
 use crate::error::Result;
 
 /// How a series is drawn.
