@@ -9,6 +9,7 @@
 //! sweep.csv, figures and the reproduction report, `edisks plot DIR` draws
 //! the figures only.
 
+mod cli_movie;
 mod cli_sweep;
 mod exit;
 mod progress;
@@ -46,6 +47,9 @@ enum Command {
     /// Copy what a report reads of a sweep's finished points into a folder
     /// to commit (large tables compressed; no checkpoints or snapshots).
     Pack(cli_sweep::PackArgs),
+    /// Render a run's trajectory.xyz to an animated GIF (disks to scale,
+    /// coloured by speed, v_x or height).
+    Movie(cli_movie::MovieArgs),
 }
 
 #[derive(Debug, Args)]
@@ -94,6 +98,7 @@ fn main() -> ExitCode {
         Command::Report(a) => return cli_sweep::report(a),
         Command::Plot(a) => return cli_sweep::plot(a),
         Command::Pack(a) => return cli_sweep::pack(a),
+        Command::Movie(a) => return cli_movie::movie(a),
     };
     let result = run(args);
     match result {

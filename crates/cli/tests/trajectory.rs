@@ -148,3 +148,34 @@ fn a_trajectory_interval_out_of_range_is_refused_with_its_line() {
         "{e}"
     );
 }
+
+#[test]
+fn a_movie_has_one_gif_frame_per_trajectory_frame() {
+    let dir = scratch("movie");
+    let traj = write_scene(&dir, "m.toml", &with_trajectory(SMALL, "extxyz", true));
+    ok(&run(&dir, &[traj.to_str().unwrap(), "--out", "m", "-q"]));
+    let text = std::fs::read_to_string(dir.join("m/trajectory.xyz")).unwrap();
+    let frames = xyz_times(&text).len();
+    let line = ok(&edisks(&dir)
+        .args([
+            "movie", "m", "--colour", "vx", "--every", "2", "--size", "400x300",
+        ])
+        .output()
+        .unwrap());
+    assert!(
+        line.contains(&format!("{} frames", frames.div_ceil(2))),
+        "{line}"
+    );
+    let gif = std::fs::read(dir.join("m/movie.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    // Image descriptors (0x2C after a graphic control block) count frames.
+    let drawn = gif.windows(2).filter(|w| w == &[0x00, 0x2C]).count();
+    assert!(drawn >= frames.div_ceil(2), "{drawn} image blocks");
+    assert!(dir.join("m/movie.png").is_file());
+    // A run without a trajectory is bad input, said so.
+    let plain = write_scene(&dir, "p.toml", SMALL);
+    ok(&run(&dir, &[plain.to_str().unwrap(), "--out", "p", "-q"]));
+    let r = edisks(&dir).args(["movie", "p"]).output().unwrap();
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr(&r).contains("no trajectory: run the scene with [output.trajectory]"));
+}

@@ -21,6 +21,8 @@ pub struct XyzFrame {
     pub cell_x: Option<f64>,
     /// The 1-based line of the frame's count line.
     pub line: usize,
+    /// The header's `Time=`, if given.
+    pub time: Option<f64>,
 }
 
 /// Frame `frame` of `text` (0 the first, -1 the last, -2 the one before);
@@ -36,6 +38,15 @@ pub fn read_xyz_frame(text: &str, label: &str, frame: i64) -> Result<XyzFrame> {
         )));
     }
     parse_frame(&lines, starts[k as usize], label)
+}
+
+/// Every frame of `text`, in order (a trajectory).
+pub fn read_xyz_frames(text: &str, label: &str) -> Result<Vec<XyzFrame>> {
+    let lines: Vec<&str> = text.lines().collect();
+    frame_starts(&lines, label)?
+        .into_iter()
+        .map(|s| parse_frame(&lines, s, label))
+        .collect()
 }
 
 /// The 0-based line index of each frame's count line.
@@ -127,6 +138,10 @@ fn parse_frame(lines: &[&str], start: usize, label: &str) -> Result<XyzFrame> {
         .iter()
         .find(|(k, _)| k.eq_ignore_ascii_case("lattice"))
         .and_then(|(_, l)| l.split_whitespace().next()?.parse().ok());
+    let time = header
+        .iter()
+        .find(|(k, _)| k.eq_ignore_ascii_case("time"))
+        .and_then(|(_, t)| t.parse().ok());
     Ok(XyzFrame {
         configuration: Configuration {
             r,
@@ -134,6 +149,7 @@ fn parse_frame(lines: &[&str], start: usize, label: &str) -> Result<XyzFrame> {
         },
         cell_x,
         line: start + 1,
+        time,
     })
 }
 
@@ -218,6 +234,10 @@ mod tests {
         assert_eq!(last.line, 5);
         let first = read_xyz_frame(&text, "t.xyz", 0).unwrap();
         assert_eq!(first.configuration.r, p.to_vec());
+        let all = read_xyz_frames(&text, "t.xyz").unwrap();
+        assert_eq!(all.len(), 2);
+        assert_eq!((all[0].time, all[1].time), (Some(0.0), Some(1.0)));
+        assert_eq!(all[1], last);
     }
 
     #[test]

@@ -8,6 +8,7 @@ mod disks;
 mod figure;
 pub mod figures;
 mod heat;
+pub mod movie;
 mod runs_figs;
 pub mod size_figs;
 pub mod style;
