@@ -9,9 +9,9 @@
 use std::path::{Path, PathBuf};
 
 use edisks::run::{Options, Outcome, Silent};
+use edisks::study::keys::Key;
 use edisks::study::manifest::Manifest;
 use edisks::study::sweep_spec::SweepSpec;
-use edisks::study::keys::Key;
 use edisks::study::{phases, points_data, sweep_plan};
 
 type Error = Box<dyn std::error::Error>;
