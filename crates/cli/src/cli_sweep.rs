@@ -43,6 +43,10 @@ pub struct SweepArgs {
     /// Write manifest.json and commands.txt only.
     #[arg(long)]
     dry_run: bool,
+    /// Also write a scheduler's script and run nothing: `slurm` writes
+    /// DIR/sweep.slurm, a job array over the lines of commands.txt.
+    #[arg(long, value_name = "SCHEDULER", value_parser = ["slurm"])]
+    emit: Option<String>,
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
@@ -65,6 +69,7 @@ pub fn sweep(a: SweepArgs) -> ExitCode {
         jobs: a.jobs,
         dry_run: a.dry_run,
         quiet: a.quiet,
+        emit_slurm: a.emit.as_deref() == Some("slurm"),
     };
     match sweep::sweep(&cli, &opts) {
         Ok(SweepOutcome::Done) => ExitCode::from(exit::EXIT_OK),

@@ -34,6 +34,29 @@ use edisks_study::sweep_spec::{self, CliSweep};
 
 use crate::signals::Signals;
 
+/// Takes DIR/.sweep.lock, or refuses: another sweep runs in DIR.
+fn lock(dir: &Path) -> Result<std::fs::File> {
+    let path = dir.join(".sweep.lock");
+    let file = OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .with_context(|| format!("opening {}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!(
+            "{}: another edisks sweep is running in this folder; wait for it, \
+             or stop it (its points resume when a sweep runs here again)",
+            dir.display()
+        ))
+        .into()),
+        Err(std::fs::TryLockError::Error(e)) => {
+            Err(anyhow::Error::new(e).context(format!("locking {}", path.display())))
+        }
+    }
+}
+
 /// The pid of a point's running child, in its folder.
 const PID_FILE: &str = "sweep.pid";
 /// The child's stdout and stderr, appended per session.
@@ -48,6 +71,8 @@ pub struct SweepOptions {
     pub dry_run: bool,
     /// Print nothing but errors.
     pub quiet: bool,
+    /// Also write DIR/sweep.slurm (a Slurm job array), and run nothing.
+    pub emit_slurm: bool,
 }
 
 /// How a sweep ended.
@@ -76,6 +101,9 @@ pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
     let dir = spec.out.clone();
     std::fs::create_dir_all(dir.join("points"))
         .map_err(|e| input(format!("{}: cannot create: {e}", dir.display())))?;
+    // One sweep per folder at a time: a second would run the same points
+    // twice over. The kernel drops the lock when this process ends, however.
+    let _lock = lock(&dir)?;
     let manifest = Manifest::plan(
         &spec,
         &dir,
@@ -86,6 +114,9 @@ pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
     )?;
     manifest.write(&dir)?;
     manifest::write_commands(&manifest, &dir)?;
+    if opts.emit_slurm {
+        manifest::write_slurm(&manifest, &dir)?;
+    }
     let todo: VecDeque<usize> = manifest
         .points
         .iter()
@@ -105,7 +136,7 @@ pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
         manifest.points.len() - todo.len(),
         todo.len()
     ));
-    if opts.dry_run || todo.is_empty() {
+    if opts.dry_run || opts.emit_slurm || todo.is_empty() {
         return Ok(SweepOutcome::Done);
     }
     let jobs = opts

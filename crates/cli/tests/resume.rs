@@ -136,3 +136,41 @@ fn resume_after_sigkill_in_production_is_bit_identical() {
     ok(&run(&dir, &["--resume", "killed", "-q"]));
     assert_same_results(&dir.join("reference"), &out);
 }
+
+#[test]
+fn a_second_run_into_a_folder_in_use_is_refused() {
+    let dir = scratch("in-use");
+    let scene = write_scene(&dir, "long.toml", &long_scene());
+    let out = dir.join("busy");
+    let child = spawn(
+        &dir,
+        &[
+            scene.to_str().unwrap(),
+            "--out",
+            "busy",
+            "--checkpoint-seconds",
+            "0",
+            "-q",
+        ],
+    );
+    wait_for("the first checkpoint", || checkpoint_phase(&out).is_some());
+    // A scheduler's re-queued copy of the same line, while the first runs.
+    let again = run(
+        &dir,
+        &[
+            scene.to_str().unwrap(),
+            "--out",
+            "busy",
+            "--idempotent",
+            "-q",
+        ],
+    );
+    send_signal(&child, "INT");
+    child.wait_with_output().unwrap();
+    assert_eq!(again.status.code(), Some(2), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains("another edisks run is writing into this folder"),
+        "{}",
+        stderr(&again)
+    );
+}

@@ -513,9 +513,10 @@ fn commands_requeued_under_xargs_after_a_kill_give_the_uninterrupted_sweep() {
     // own folder in their command lines, nothing else), then xargs.
     let pid = job.id().to_string();
     Command::new("kill").args(["-STOP", &pid]).status().unwrap();
-    let runs = format!("{}/points/", q.display());
+    // The lines name their folders relative to the sweep's working folder.
+    let runs = "requeued-sweep/points/";
     Command::new("pkill")
-        .args(["-KILL", "-f", &runs])
+        .args(["-KILL", "-f", runs])
         .status()
         .unwrap();
     job.kill().unwrap();
@@ -551,4 +552,61 @@ fn commands_requeued_under_xargs_after_a_kill_give_the_uninterrupted_sweep() {
             "{p}"
         );
     }
+}
+
+/// The Slurm array, run task by task as Slurm would (SLURM_ARRAY_TASK_ID
+/// set, from another folder), finishes every point; a second sweep into a
+/// folder whose sweep is running is refused.
+#[test]
+fn the_slurm_array_runs_every_point_and_sweeps_do_not_share_a_folder() {
+    let dir = scratch("slurm");
+    let smoke = smoke();
+    let smoke = smoke.to_str().unwrap();
+    ok(&edisks_cmd(
+        &dir,
+        &["sweep", smoke, "--out", "arr", "--emit", "slurm", "-q"],
+    )
+    .output()
+    .unwrap());
+    let script = std::fs::read_to_string(dir.join("arr/sweep.slurm")).unwrap();
+    assert!(script.contains("#SBATCH --array=1-3"), "{script}");
+    assert!(
+        done_points(&dir.join("arr")).is_empty(),
+        "--emit runs nothing"
+    );
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_edisks")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    for task in ["1", "2", "3", "2"] {
+        let r = Command::new("bash")
+            .arg(dir.join("arr/sweep.slurm"))
+            .current_dir(std::env::temp_dir())
+            .env("PATH", &path)
+            .env("SLURM_ARRAY_TASK_ID", task)
+            .env_remove("RUST_BACKTRACE")
+            .output()
+            .unwrap();
+        assert!(r.status.success(), "task {task}: {}", stderr(&r));
+    }
+    assert_eq!(done_points(&dir.join("arr")).len(), 3);
+    // While one sweep runs in a folder, another is refused there.
+    let first = edisks_cmd(&dir, &sweep_args("busy", smoke))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // commands.txt is written after the lock is taken.
+    wait_for("the first sweep's lock", || {
+        dir.join("busy/commands.txt").is_file()
+    });
+    let second = edisks_cmd(&dir, &sweep_args("busy", smoke))
+        .output()
+        .unwrap();
+    let mut first = first;
+    first.wait().unwrap();
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(stderr(&second).contains("another edisks sweep is running in this folder"));
 }

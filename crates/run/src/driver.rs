@@ -87,6 +87,8 @@ pub fn run_new(
     }
     .map_err(|e| engine_error(e, &loaded, start.label()))?;
     // Only now is the input known good: clear and claim the folder.
+    outdir::ensure_writable(dir)?;
+    let lock = outdir::lock_run(dir)?;
     outdir::prepare_fresh(dir, opts.force)?;
     let driver = Driver {
         sim,
@@ -106,6 +108,7 @@ pub fn run_new(
         monitor,
         warned: false,
         trajectory: None,
+        _lock: lock,
     };
     driver.go()
 }
@@ -225,6 +228,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         Path::new(&state.scene_path),
     )?;
     outdir::ensure_writable(dir)?;
+    let lock = outdir::lock_run(dir)?;
     monitor.note(&format!(
         "edisks {}: resuming {} in phase {} at t = {}",
         env!("CARGO_PKG_VERSION"),
@@ -254,6 +258,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         monitor,
         warned: false,
         trajectory,
+        _lock: lock,
     };
     driver.go()
 }
@@ -306,6 +311,8 @@ struct Driver<'m> {
     monitor: &'m mut dyn Monitor,
     warned: bool,
     trajectory: Option<Trajectory>,
+    /// Held to the end: no second run writes into the folder meanwhile.
+    _lock: std::fs::File,
 }
 
 impl Driver<'_> {

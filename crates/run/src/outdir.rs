@@ -87,6 +87,30 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
     Ok(())
 }
 
+/// Takes DIR/.run.lock for as long as the returned file lives, or refuses:
+/// another run is writing into DIR (a scheduler's re-queued job while the
+/// first still runs). The kernel drops the lock when the process ends.
+pub fn lock_run(dir: &Path) -> Result<std::fs::File> {
+    let path = dir.join(".run.lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| RunError::io(format!("opening {}", path.display()), e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!(
+            "{}: another edisks run is writing into this folder; refusing to run \
+             the same point twice at once",
+            dir.display()
+        ))),
+        Err(std::fs::TryLockError::Error(e)) => {
+            Err(RunError::io(format!("locking {}", path.display()), e))
+        }
+    }
+}
+
 /// The scene of the finished run in `dir`, if its summary says complete.
 pub fn completed_scene(dir: &Path) -> Option<SceneFile> {
     let s = read_summary(dir)?;

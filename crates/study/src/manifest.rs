@@ -257,6 +257,45 @@ pub fn write_commands(m: &Manifest, sweep_dir: &Path) -> Result<()> {
     Ok(write_atomic(&sweep_dir.join(COMMANDS), text.as_bytes())?)
 }
 
+/// The Slurm batch script's file name.
+pub const SLURM: &str = "sweep.slurm";
+
+/// Writes DIR/sweep.slurm: a Slurm job array with one task per line of
+/// commands.txt. The lines are idempotent, so a task that is re-queued,
+/// or the whole array submitted again, skips finished points and
+/// continues interrupted ones; `edisks report DIR` merges whatever
+/// finished. SIGINT two minutes before the time limit makes a run write
+/// its checkpoint and stop cleanly (`exec`: the run is the batch shell).
+pub fn write_slurm(m: &Manifest, sweep_dir: &Path) -> Result<()> {
+    let n = m.points.len();
+    let dir = sweep_dir.display();
+    let name = sweep_dir
+        .file_name()
+        .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
+    let text = format!(
+        "#!/bin/bash\n\
+         # Slurm job array over the {n} points of the sweep in {dir}, one task per\n\
+         # line of commands.txt. Submit from anywhere: sbatch {dir}/{SLURM}\n\
+         # A re-queued task (or the array submitted again) skips finished points\n\
+         # and continues interrupted ones; merge with: edisks report {dir}\n\
+         # Needs edisks on PATH (cargo install --path crates/cli). Add a time\n\
+         # limit (#SBATCH --time=...) as your cluster asks.\n\
+         #SBATCH --job-name=edisks-{name}\n\
+         #SBATCH --array=1-{n}\n\
+         #SBATCH --ntasks=1\n\
+         #SBATCH --cpus-per-task=1\n\
+         #SBATCH --output={dir}/points/slurm-%A_%a.log\n\
+         #SBATCH --signal=B:INT@120\n\
+         set -euo pipefail\n\
+         cd {cwd}\n\
+         line=$(grep -v '^#' {commands} | sed -n \"${{SLURM_ARRAY_TASK_ID}}p\")\n\
+         eval \"exec $line\"\n",
+        cwd = shell_quote(&m.cwd),
+        commands = shell_quote(&sweep_dir.join(COMMANDS).display().to_string()),
+    );
+    Ok(write_atomic(&sweep_dir.join(SLURM), text.as_bytes())?)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
