@@ -50,6 +50,14 @@ enum Command {
     /// Render a run's trajectory.xyz to an animated GIF (disks to scale,
     /// coloured by speed, v_x or height).
     Movie(cli_movie::MovieArgs),
+    /// Print a shell completion script, e.g.
+    /// `edisks completions bash > ~/.local/share/bash-completion/completions/edisks`.
+    Completions {
+        /// bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff), e.g. `edisks man > edisks.1; man ./edisks.1`.
+    Man,
 }
 
 #[derive(Debug, Args)]
@@ -99,6 +107,21 @@ fn main() -> ExitCode {
         Command::Plot(a) => return cli_sweep::plot(a),
         Command::Pack(a) => return cli_sweep::pack(a),
         Command::Movie(a) => return cli_movie::movie(a),
+        Command::Completions { shell } => {
+            let mut cmd = <Cli as clap::CommandFactory>::command();
+            clap_complete::generate(shell, &mut cmd, "edisks", &mut std::io::stdout());
+            return ExitCode::from(exit::EXIT_OK);
+        }
+        Command::Man => {
+            let cmd = <Cli as clap::CommandFactory>::command();
+            return match clap_mangen::Man::new(cmd).render(&mut std::io::stdout()) {
+                Ok(()) => ExitCode::from(exit::EXIT_OK),
+                Err(e) => {
+                    eprintln!("error: writing the man page: {e}");
+                    ExitCode::from(exit::EXIT_RUNTIME)
+                }
+            };
+        }
     };
     let result = run(args);
     match result {

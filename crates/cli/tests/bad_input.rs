@@ -332,3 +332,23 @@ fn a_corrupt_or_truncated_checkpoint_is_refused() {
         stderr(&out)
     );
 }
+
+#[test]
+fn completions_and_the_man_page_come_from_the_argument_definitions() {
+    let dir = scratch("completions");
+    let bash = ok(&run_cmd(&dir, &["completions", "bash"]));
+    for sub in ["sweep", "report", "movie", "pack"] {
+        assert!(bash.contains(sub), "bash completion lacks {sub}");
+    }
+    assert!(bash.contains("--idempotent"));
+    let man = ok(&run_cmd(&dir, &["man"]));
+    assert!(
+        man.starts_with(".ie") && man.contains(".TH edisks 1"),
+        "{}",
+        &man[..80]
+    );
+}
+
+fn run_cmd(cwd: &Path, args: &[&str]) -> std::process::Output {
+    edisks(cwd).args(args).output().unwrap()
+}
