@@ -262,6 +262,9 @@ fn sweep_interrupt_resume_report_plot() {
     }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("## Phases and transition points"));
+    // Two replicas per value: their differences test the error bars.
+    assert!(md.contains("## Error bars against independent repeats"));
+    assert!(md.contains("| A_max | 3 |"), "{md}");
     assert!(
         md.contains("figs/fig01-amax-mu.png"),
         "links are relative to the report"

@@ -69,7 +69,7 @@ struct Inputs<'a> {
 type Section = fn(&mut String, &Inputs);
 
 /// The report's sections, in order.
-const SECTIONS: [Section; 22] = [
+const SECTIONS: [Section; 23] = [
     header,
     study,
     phase_section,
@@ -91,6 +91,7 @@ const SECTIONS: [Section; 22] = [
     fig15,
     hole_readings,
     size_study,
+    replica_coverage,
     every_point,
 ];
 
@@ -1058,6 +1059,79 @@ fn one_size(o: &mut String, x: &Inputs, sz: &SweepData) {
             ))
             .collect::<Vec<_>>()
             .join("; ")
+    );
+}
+
+/// The estimates whose error bars the replicas test.
+const COVERAGE_KEYS: [(Key, &str); 5] = [
+    (Key::AMax, "A_max"),
+    (Key::Mu, "μ"),
+    (Key::FlatnessMax, "f(H_fmax)"),
+    (Key::FitFlatness, "fit flatness"),
+    (Key::HolesFractionMean, "hole fraction"),
+];
+
+/// Error bars against independent repeats: for each pair of replicas,
+/// z = (x_1 - x_2) / sqrt(e_1^2 + e_2^2) should be a standard normal if
+/// each run's error is honest (68 % within 1, 95 % within 2, <z^2> = 1).
+fn replica_coverage(o: &mut String, x: &Inputs) {
+    let pairs: Vec<&Group> = x.data.groups.iter().filter(|g| g.runs.len() >= 2).collect();
+    if pairs.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        o,
+        "## Error bars against independent repeats\n\n\
+         Each replica's own error (block averaging, or the jackknife for fits) \
+         against the difference of two replicas: z = (x₁ − x₂)/√(e₁² + e₂²) is a \
+         standard normal if the errors are honest: 68 % of pairs within |z| < 1, \
+         95 % within 2, ⟨z²⟩ = 1. The largest |z| names its Λ.\n\n\
+         | estimate | pairs | within 1 | within 2 | ⟨z²⟩ | largest (Λ) | ⟨z²⟩ without it |\n\
+         |---|---|---|---|---|---|---|"
+    );
+    for (key, name) in COVERAGE_KEYS {
+        let zs: Vec<(f64, f64)> = pairs
+            .iter()
+            .filter_map(|g| {
+                let (a, b) = (g.runs[0].scalar(key)?, g.runs[1].scalar(key)?);
+                let e = (a.1 * a.1 + b.1 * b.1).sqrt();
+                let z = (a.0 - b.0) / e;
+                (z.is_finite() && e > 0.0).then_some((g.lambda, z))
+            })
+            .collect();
+        if zs.is_empty() {
+            continue;
+        }
+        let n = zs.len() as f64;
+        let within = |k: f64| zs.iter().filter(|(_, z)| z.abs() < k).count() as f64 / n;
+        let chi2 = zs.iter().map(|(_, z)| z * z).sum::<f64>();
+        let (worst_l, worst_z) = zs
+            .iter()
+            .copied()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .unwrap_or((f64::NAN, f64::NAN));
+        let rest = if zs.len() > 1 {
+            format!("{:.2}", (chi2 - worst_z * worst_z) / (n - 1.0))
+        } else {
+            "n/a".into()
+        };
+        let _ = writeln!(
+            o,
+            "| {name} | {} | {:.0} % | {:.0} % | {:.2} | {:.1} ({worst_l:.1}) | {rest} |",
+            zs.len(),
+            100.0 * within(1.0),
+            100.0 * within(2.0),
+            chi2 / n,
+            worst_z.abs(),
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nReading: ⟨z²⟩ well above 1 means a run's own error misses slow changes \
+         of its state (near a transition a run may switch between a fluidized and a \
+         condensed bed on times near its length); the merged values above take the \
+         larger of the combined error and the replicas' spread, so they keep such \
+         a point's error honest.\n"
     );
 }
 
