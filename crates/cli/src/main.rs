@@ -99,6 +99,7 @@ struct RunArgs {
 static ALLOC: edisks_memory::HugePageAlloc = edisks_memory::HugePageAlloc;
 
 fn main() -> ExitCode {
+    signals::survive_file_size_limit();
     let cli = Cli::parse();
     let args = match cli.command {
         Command::Run(args) => args,

@@ -43,6 +43,15 @@ impl Signals {
     }
 }
 
+/// Makes a write past the file-size limit (`ulimit -f`, a quota) fail with
+/// an error the run reports, instead of SIGXFSZ killing the process
+/// mid-write: a handler that only records it replaces the default action.
+pub fn survive_file_size_limit() {
+    let seen = Arc::new(AtomicBool::new(false));
+    // Best effort: without it the default (termination) stays.
+    flag::register(signal_hook::consts::SIGXFSZ, seen).ok();
+}
+
 /// Name of a stop signal.
 pub fn name(sig: i32) -> &'static str {
     match sig {

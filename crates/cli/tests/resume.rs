@@ -174,3 +174,44 @@ fn a_second_run_into_a_folder_in_use_is_refused() {
         stderr(&again)
     );
 }
+
+/// A file that cannot grow (a full disk, a quota, `ulimit -f`): the run
+/// stops with the error named and exit 1, its last checkpoint intact, and
+/// once there is room it resumes to the uninterrupted run's results.
+#[test]
+fn a_write_past_the_file_size_limit_stops_cleanly_and_resumes() {
+    let dir = scratch("file-limit");
+    let text = SMALL.replace(
+        "production_collisions_per_particle = 200",
+        "production_collisions_per_particle = 1000",
+    ) + "\n[output.trajectory]\ninterval = 3.0\n";
+    let scene = write_scene(&dir, "grow.toml", &text);
+    ok(&run(
+        &dir,
+        &[scene.to_str().unwrap(), "--out", "reference", "-q"],
+    ));
+    // 400 blocks of 512 bytes: the checkpoint fits, the trajectory outgrows it.
+    let bin = env!("CARGO_BIN_EXE_edisks");
+    let limited = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f 400; exec {bin} run {} --out limited -q --checkpoint-seconds 0",
+            scene.display()
+        ))
+        .current_dir(&dir)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .unwrap();
+    let e = stderr(&limited);
+    assert_eq!(limited.status.code(), Some(1), "{:?} {e}", limited.status);
+    assert!(
+        e.contains("writing limited/trajectory.xyz: File too large"),
+        "{e}"
+    );
+    assert!(
+        checkpoint_phase(&dir.join("limited")).is_some(),
+        "the checkpoint is unreadable"
+    );
+    ok(&run(&dir, &["--resume", "limited", "-q"]));
+    assert_same_results(&dir.join("reference"), &dir.join("limited"));
+}
