@@ -36,25 +36,12 @@ use crate::signals::Signals;
 
 /// Takes DIR/.sweep.lock, or refuses: another sweep runs in DIR.
 fn lock(dir: &Path) -> Result<std::fs::File> {
-    let path = dir.join(".sweep.lock");
-    let file = OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&path)
-        .with_context(|| format!("opening {}", path.display()))?;
-    match file.try_lock() {
-        Ok(()) => Ok(file),
-        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!(
-            "{}: another edisks sweep is running in this folder; wait for it, \
-             or stop it (its points resume when a sweep runs here again)",
-            dir.display()
-        ))
-        .into()),
-        Err(std::fs::TryLockError::Error(e)) => {
-            Err(anyhow::Error::new(e).context(format!("locking {}", path.display())))
-        }
-    }
+    Ok(edisks_run::outdir::lock(
+        dir,
+        ".sweep.lock",
+        "another edisks sweep is running in this folder; wait for it, \
+         or stop it (its points resume when a sweep runs here again)",
+    )?)
 }
 
 /// The pid of a point's running child, in its folder.

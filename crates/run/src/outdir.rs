@@ -89,9 +89,21 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
 
 /// Takes DIR/.run.lock for as long as the returned file lives, or refuses:
 /// another run is writing into DIR (a scheduler's re-queued job while the
-/// first still runs). The kernel drops the lock when the process ends.
+/// first still runs).
 pub fn lock_run(dir: &Path) -> Result<std::fs::File> {
-    let path = dir.join(".run.lock");
+    lock(
+        dir,
+        ".run.lock",
+        "another edisks run is writing into this folder; refusing to run \
+         the same point twice at once",
+    )
+}
+
+/// Takes DIR/`name` exclusively for as long as the returned file lives,
+/// or refuses with `busy` (bad input) when another process holds it. The
+/// kernel drops the lock when the process ends, however it ends.
+pub fn lock(dir: &Path, name: &str, busy: &str) -> Result<std::fs::File> {
+    let path = dir.join(name);
     let file = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
@@ -100,11 +112,7 @@ pub fn lock_run(dir: &Path) -> Result<std::fs::File> {
         .map_err(|e| RunError::io(format!("opening {}", path.display()), e))?;
     match file.try_lock() {
         Ok(()) => Ok(file),
-        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!(
-            "{}: another edisks run is writing into this folder; refusing to run \
-             the same point twice at once",
-            dir.display()
-        ))),
+        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!("{}: {busy}", dir.display()))),
         Err(std::fs::TryLockError::Error(e)) => {
             Err(RunError::io(format!("locking {}", path.display()), e))
         }
