@@ -9,7 +9,8 @@
 //! spatial velocity correlations, event-level rates and the collision-virial
 //! pressure, energy time series; and (in their own files) displacement and
 //! current fields, surface height and its dynamical structure factor,
-//! fluidized holes. [`Observables`] is the engine observer that a scene's
+//! fluidized holes; and the correlation times of a stored series
+//! ([`correlation_times`], for the current's feedback time). [`Observables`] is the engine observer that a scene's
 //! `[observables]` section ([`ObservablesSpec`]) configures; a measurement
 //! not asked for is never built and costs nothing, and the whole state
 //! serialises exactly for checkpoints. It never touches the dynamics and
@@ -17,6 +18,7 @@
 //! the CLI writes as JSON and CSV.
 
 mod accumulator;
+mod autocorrelation;
 mod blocking;
 mod correlation;
 pub mod current;
@@ -45,6 +47,7 @@ mod two_component;
 mod vx_pdf;
 
 pub use accumulator::Accumulator;
+pub use autocorrelation::{CorrelationTimes, correlation_times};
 pub use blocking::{Blocking, LevelError};
 pub use fit::{FitResult, Held, fit};
 pub use set::{Observables, SamplesOnly};
