@@ -8,6 +8,17 @@
 //! errors (a parametric bootstrap with a fixed seed, so the report is
 //! reproducible); a crossing's is the shift of the crossing when the
 //! signal moves by 1σ, at least half the bracketing interval.
+//!
+//! The cusps are fitted twice. Over the whole grid (the paper's Fig. 1 by
+//! eye) a three-segment model spends breaks on whatever bends most: μ
+//! levels off at 0.77 beyond Λ ≈ 800 as the bed dissolves, and its fit
+//! breaks at 357.1 and 666.7 with no break near Λ_CL, so "the second
+//! break" is not Λ_LG there. Ours, beside it: the fit over
+//! [`CUSP_WINDOW`], the window where the study expects the phases to change
+//! (where it runs its replicas), holding CP's last points, LFP and GTP's
+//! first; only the window's readings enter the combined Λ_LG. This choice
+//! was made after the full-grid μ fit was seen to fail, and the report
+//! says so.
 
 use crate::keys::{HoleReading, Key};
 use crate::paper;
@@ -24,7 +35,15 @@ pub struct Signal {
     pub estimate: f64,
     /// See `estimate`.
     pub error: f64,
+    /// Whether it enters the combined Λ_LG (the full-grid cusp fits are
+    /// shown beside their window's and do not).
+    pub combined: bool,
 }
+
+/// The Λ range of the cusp fits that enter Λ_LG (ours): 175.4 to 476.2,
+/// the window of issue #16 where the phases change, in which the
+/// paper-length study runs two replicas per point.
+pub const CUSP_WINDOW: (f64, f64) = (175.0, 477.0);
 
 /// The hole readings whose fraction is a Λ_LG signal: those that read the
 /// condensed phase as nearly free of holes (docs/observables.md: at
@@ -45,6 +64,7 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
             name: "C(R) rule (phase classification)".into(),
             estimate,
             error,
+            combined: true,
         });
     }
     let series = |key: Key, log: bool| -> Vec<(f64, f64, f64)> {
@@ -70,12 +90,24 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
             "second break of ln(collision rate)",
         ),
     ] {
-        if let Some((estimate, error)) = second_break(&series(key, log)) {
-            out.push(Signal {
-                name: name.into(),
-                estimate,
-                error,
-            });
+        let all = series(key, log);
+        let window: Vec<_> = all
+            .iter()
+            .copied()
+            .filter(|p| (CUSP_WINDOW.0..=CUSP_WINDOW.1).contains(&p.0))
+            .collect();
+        for (points, combined, range) in [
+            (&window, true, "over the window 175.4 ≤ Λ ≤ 476.2, ours"),
+            (&all, false, "over the whole grid, not combined"),
+        ] {
+            if let Some((estimate, error)) = second_break(points) {
+                out.push(Signal {
+                    name: format!("{name}, {range}"),
+                    estimate,
+                    error,
+                    combined,
+                });
+            }
         }
     }
     // Only readings that read a condensed bed as (nearly) hole-free can
@@ -91,14 +123,19 @@ pub fn signals(data: &SweepData, ph: &Phases) -> Vec<Signal> {
                 name: format!("hole fraction reaches 1/2 ({} reading)", reading.tag()),
                 estimate,
                 error,
+                combined: true,
             });
         }
     }
     out
 }
 
-/// The second break of the best three-segment fit of `p` (x, y, σ_y) and
-/// the spread of that break over fits of the points redrawn as y + σ_y z.
+/// The second break of the best three-segment fit of `p` (x, y, σ_y, in x
+/// order) and its uncertainty: the spread of that break over fits of the
+/// points redrawn as y + σ_y z, at least the grid's resolution there (a
+/// break falls on a grid point, so the cusp is only known to half the
+/// interval between the midpoints to its neighbours, as a crossing is to
+/// half its bracket).
 pub fn second_break(p: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     let xy: Vec<(f64, f64)> = p.iter().map(|q| (q.0, q.1)).collect();
     let (_, best) = cusps(&xy)?;
@@ -129,7 +166,10 @@ pub fn second_break(p: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     let n = breaks.len() as f64;
     let mean = breaks.iter().sum::<f64>() / n;
     let sd = (breaks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    Some((best, sd))
+    // `cusps` never breaks at an end point, so both neighbours exist.
+    let k = p.iter().position(|q| q.0 == best)?;
+    let resolution = 0.25 * (p[k + 1].0 - p[k - 1].0);
+    Some((best, sd.max(resolution)))
 }
 
 /// Where `p` (x, y, σ_y, in x order) first crosses `level` upward,
@@ -177,12 +217,13 @@ mod tests {
         // Slopes 1, -2, 1 with breaks at 4 and 8.
         let line = |i: usize, s: f64| (i as f64, crate::phases::broken_line(i), s);
         let exact: Vec<_> = (0..13).map(|i| line(i, 0.0)).collect();
-        assert_eq!(second_break(&exact), Some((8.0, 0.0)));
+        // On a grid of spacing 1 the break is known to +-0.5 at best.
+        assert_eq!(second_break(&exact), Some((8.0, 0.5)));
         let small: Vec<_> = (0..13).map(|i| line(i, 0.05)).collect();
         let big: Vec<_> = (0..13).map(|i| line(i, 1.5)).collect();
         let (b, es) = second_break(&small).unwrap();
         let (_, eb) = second_break(&big).unwrap();
         assert_eq!(b, 8.0);
-        assert!(es < 0.5 && eb > es, "spread {es} then {eb}");
+        assert!(es == 0.5 && eb > es, "spread {es} then {eb}");
     }
 }

@@ -17,6 +17,7 @@
 //! the files runs write.
 
 pub mod error;
+pub mod feedback;
 pub mod format;
 pub mod keys;
 pub mod lg_signals;

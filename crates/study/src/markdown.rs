@@ -333,7 +333,7 @@ fn lg_signals_text(data: &SweepData, ph: &Phases) -> String {
         return String::new();
     }
     let mut o = String::from(
-        "- Λ_LG from each signal (crates/study/src/lg_signals.rs; a cusp's error is the spread of the break over fits of the points redrawn within their errors, a crossing's the larger of half its bracket and its shift under a 1σ move):\n",
+        "- Λ_LG from each signal (crates/study/src/lg_signals.rs; a cusp's error is the spread of the break over fits of the points redrawn within their errors, at least the grid's resolution at the break (half the interval between the midpoints to its neighbours); the window fits are ours, chosen after the whole-grid fit of μ was seen to spend its breaks on μ levelling off beyond Λ ≈ 800; a crossing's the larger of half its bracket and its shift under a 1σ move):\n",
     );
     for s in &sig {
         let _ = writeln!(
@@ -347,7 +347,7 @@ fn lg_signals_text(data: &SweepData, ph: &Phases) -> String {
     // scaled by sqrt(chi^2/dof) where they disagree (the PDG's rule).
     let w: Vec<(f64, f64)> = sig
         .iter()
-        .filter(|s| s.error.is_finite() && s.error > 0.0)
+        .filter(|s| s.combined && s.error.is_finite() && s.error > 0.0)
         .map(|s| (s.estimate, 1.0 / (s.error * s.error)))
         .collect();
     if w.len() >= 2 {
@@ -358,7 +358,7 @@ fn lg_signals_text(data: &SweepData, ph: &Phases) -> String {
         let scale = (chi2 / dof).sqrt().max(1.0);
         let _ = writeln!(
             o,
-            "  - Combined ({} signals with an error): Λ_LG = {} (χ²/dof = {:.2}{}); the paper: {}.",
+            "  - Combined ({} signals with an error, the whole-grid cusps left out): Λ_LG = {} (χ²/dof = {:.2}{}); the paper: {}.",
             w.len(),
             crate::format::num_err(mean, scale / sw.sqrt()),
             chi2 / dof,
@@ -826,6 +826,51 @@ fn fig13(o: &mut String, x: &Inputs) {
         j(lambda::CP_II),
         lambda::CP_II
     );
+    o.push_str(&feedback_text(x.data));
+}
+
+/// The feedback times at the two Λ of Fig. 13 and whether the one nearer
+/// Λ_CL is longer.
+fn feedback_text(data: &SweepData) -> String {
+    let times: Vec<(f64, edisks_observables::CorrelationTimes)> = [lambda::BED, lambda::CP_II]
+        .into_iter()
+        .filter_map(|l| Some((l, crate::feedback::current_times(data.at_lambda(l)?)?)))
+        .collect();
+    if times.is_empty() {
+        return String::new();
+    }
+    let ne = |e: edisks_observables::Estimate| crate::format::num_err(e.value, e.error);
+    let mut o = format!(
+        "Feedback time (ours, crates/study/src/feedback.rs; the paper does not define it): the first zero of the autocorrelation C_jj(t) of j_x(t) as sampled, the time over which the current keeps its sign on average, with the time C_jj falls to 1/e and its integral to the first zero beside it; errors are the jackknife's over {} segments of the run (Fig. 13's lower panel draws C_jj):\n\n| Λ | first zero (τ) | 1/e time (τ) | ∫ to the first zero (τ) |\n|---|---|---|---|\n",
+        times[0].1.segments
+    );
+    for (l, c) in &times {
+        let _ = writeln!(
+            o,
+            "| {l:.1} | {} | {} | {} |",
+            ne(c.first_zero),
+            ne(c.e_fold),
+            ne(c.integrated)
+        );
+    }
+    if let [(la, a), (lb, b)] = &times[..] {
+        let (a, b) = (a.first_zero, b.first_zero);
+        let ratio = b.value / a.value;
+        let ratio_err = ratio * ((a.error / a.value).powi(2) + (b.error / b.value).powi(2)).sqrt();
+        let z = (b.value - a.value) / a.error.hypot(b.error);
+        let _ = writeln!(
+            o,
+            "\nAt Λ = {lb:.1}, near Λ_CL, the first zero is {} times that at Λ = {la:.1} ({z:.1} σ longer): {}.",
+            crate::format::num_err(ratio, ratio_err),
+            if z > 2.0 {
+                "the paper's \"feedback time scale of the current becomes longer when Λ is near the critical point\" is **reproduced**"
+            } else {
+                "the paper's lengthening of the feedback time near Λ_CL is **not resolved** at this run length"
+            }
+        );
+    }
+    o.push('\n');
+    o
 }
 
 fn fig14(o: &mut String, x: &Inputs) {

@@ -335,6 +335,46 @@ fn fig13(data: &SweepData) -> Option<Figure> {
         };
         panels.push(Panel::Xy(p));
     }
+    // The feedback time's reading (crate::feedback): C_jj(t)/C_jj(0).
+    let mut series = Vec::new();
+    let mut end: f64 = 0.0;
+    for (c, l) in [lambda::BED, lambda::CP_II].into_iter().enumerate() {
+        let Some(times) = data.at_lambda(l).and_then(crate::feedback::current_times) else {
+            continue;
+        };
+        // At most ~2000 points per curve (a 10^5-τ run has ~25,000 lags).
+        let step = times.curve.len().div_ceil(2000).max(1);
+        let pts: Vec<(f64, f64)> = times
+            .curve
+            .iter()
+            .enumerate()
+            .step_by(step)
+            .map(|(i, r)| (i as f64 * times.dt, *r))
+            .collect();
+        end = end.max(pts.last().map_or(0.0, |p| p.0));
+        series.push(Series::xy(
+            format!("{} (first zero {:.0} τ)", lam(l), times.first_zero.value),
+            Kind::Line,
+            c,
+            &pts,
+        ));
+    }
+    if !series.is_empty() {
+        series.push(Series::xy(
+            "",
+            Kind::Reference,
+            7,
+            &[(0.0, 0.0), (end, 0.0)],
+        ));
+        panels.push(Panel::Xy(XyPanel {
+            title: "Fig. 13 (ours): autocorrelation of j_x, C_jj(t)/C_jj(0), to its first zero"
+                .into(),
+            x_label: "t (τ)".into(),
+            y_label: "C_jj(t)/C_jj(0)".into(),
+            series,
+            ..XyPanel::default()
+        }));
+    }
     (!panels.is_empty()).then(|| fig("fig13-current", panels, 1, (1400, 520)))
 }
 
