@@ -308,10 +308,22 @@ fn phase_section(out: &mut String, x: &Inputs) {
     );
     out.push_str(&lg_signals_text(data, ph));
     out.push_str(&replica_agreement(data));
-    let _ = writeln!(
-        out,
-        "- The C(R) rule depends on N_w: at Λ = 454.5 the minimum of C/C(0) lies at R ≈ 80-110 d, just beyond L_x/2 = 100 at N_w = 200 (read GTP) and inside L_x/2 = 200 at N_w = 400 (read LFP; `scenes/sweeps/correlation-size.toml`, docs/observables.md). So the rule finds where the velocity pattern outgrows half the box, and Λ_LG from it moves with N_w; the other signals above do not depend on that reading."
-    );
+    let with_cr: Vec<&SweepData> = x.sizes.iter().filter(|sz| has_c_rule(sz)).collect();
+    if with_cr.is_empty() {
+        let _ = writeln!(
+            out,
+            "- The C(R) rule depends on N_w: at Λ = 454.5 the minimum of C/C(0) lies at R ≈ 80-110 d, just beyond L_x/2 = 100 at N_w = 200 (read GTP) and inside L_x/2 = 200 at N_w = 400 (read LFP; `scenes/sweeps/correlation-size.toml` at 1500 collisions per particle, docs/observables.md). So the rule finds where the velocity pattern outgrows half the box, and Λ_LG from it moves with N_w; the other signals above do not depend on that reading."
+        );
+    } else {
+        for sz in with_cr {
+            let _ = writeln!(
+                out,
+                "- The C(R) rule at N_w = {:.0} (the size study, Figs. 16 and 17): {}",
+                sz.width(),
+                c_rule_at_size(sz, data, ph)
+            );
+        }
+    }
     if !ph.out_of_order.is_empty() {
         let _ = writeln!(
             out,
@@ -1027,6 +1039,83 @@ fn hole_readings(o: &mut String, x: &Inputs) {
         o.push('\n');
     }
     o.push_str("\nThe paper: the hole fraction is about 1/2 at Λ_LG, and in GTP the longest lifetime drops sharply (Sec. IV.C). Replicas are merged as elsewhere (a longest lifetime as their mean).\n\n");
+    o.push_str(&hole_verdicts(x));
+}
+
+/// Per hole reading: its level in CP, where its fraction first reaches 1/2
+/// against Λ_LG, and the longest lifetime in GTP against that in LFP.
+fn hole_verdicts(x: &Inputs) -> String {
+    let by_phase = |want: Phase| -> Vec<&Group> {
+        x.data
+            .groups
+            .iter()
+            .zip(&x.ph.phase)
+            .filter(|(_, p)| **p == want)
+            .map(|(g, _)| g)
+            .collect()
+    };
+    let (cp, lfp, gtp) = (
+        by_phase(Phase::Cp),
+        by_phase(Phase::Lfp),
+        by_phase(Phase::Gtp),
+    );
+    let longest = |gs: &[&Group], r: HoleReading| {
+        gs.iter()
+            .map(|g| g.get(Key::HoleLifetimeMaxOf(r)).mean)
+            .filter(|v| v.is_finite())
+            .fold(f64::NAN, f64::max)
+    };
+    let mut o = String::from("Per reading (the phases of the table above):\n\n");
+    let (mut near_lg, mut high_in_cp, mut drops) = (Vec::new(), Vec::new(), Vec::new());
+    for (r, ..) in HOLE_READINGS {
+        let frac = |g: &Group| g.get(Key::HolesFraction(r)).mean;
+        let cp_level = cp.iter().rev().map(|g| frac(g)).find(|v| v.is_finite());
+        let first = x
+            .data
+            .groups
+            .iter()
+            .find(|g| frac(g) >= paper::HOLE_FRACTION_AT_LG);
+        let half = first.map_or("never".to_string(), |g| format!("at Λ = {:.1}", g.lambda));
+        let (l, t) = (longest(&lfp, r), longest(&gtp, r));
+        if first.is_some_and(|g| (g.lambda / paper::LAMBDA_LG - 1.0).abs() <= 0.2) {
+            near_lg.push(r.tag().to_string());
+            if cp_level.is_some_and(|v| v >= 0.3) {
+                high_in_cp.push(r.tag().to_string());
+            }
+        }
+        if t < 0.5 * l {
+            drops.push(r.tag().to_string());
+        }
+        let _ = writeln!(
+            o,
+            "- **{}**: fraction {} at CP's last point, reaches 1/2 {half} (Λ_LG = {}); longest lifetime {:.0} τ in GTP against {:.0} τ in LFP ({}).",
+            r.tag(),
+            cp_level.map_or("n/a".to_string(), |v| format!("{v:.2}")),
+            paper::LAMBDA_LG,
+            t,
+            l,
+            if t < 0.5 * l {
+                "drops, as the paper says"
+            } else {
+                "no sharp drop"
+            }
+        );
+    }
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let _ = writeln!(
+        o,
+        "\nReadings that reach 1/2 within 20 % of Λ_LG: {} (of these, reading at least 0.3 in CP already, where the column count's fluctuations alone make it: {}); readings whose longest lifetime drops by half in GTP: {}. The paper gives neither its rule's coarse-graining nor its lifetimes' numbers, so which reading it used cannot be told from its text; the report's Λ_LG takes w9's crossing only (the one reading that holds a condensed bed nearly hole-free).\n",
+        list(&near_lg),
+        list(&high_in_cp),
+        list(&drops)
+    );
+    o
 }
 
 fn size_study(o: &mut String, x: &Inputs) {
@@ -1060,6 +1149,72 @@ fn size_study(o: &mut String, x: &Inputs) {
     for sz in x.sizes {
         one_size(o, x, sz);
     }
+}
+
+/// Whether a size sweep measured C_vxvx(R) (the C(R) rule's signal).
+fn has_c_rule(sz: &SweepData) -> bool {
+    sz.groups
+        .iter()
+        .any(|g| g.get(Key::VxCorrArgminOverHalf).mean.is_finite())
+}
+
+/// The phases of a size sweep by the same rules (its own L_x/2) and its
+/// Λ_LG by the C(R) rule, against the main sweep's width `w0`.
+fn c_rule_at_size(sz: &SweepData, main: &SweepData, main_ph: &Phases) -> String {
+    let w0 = main.width();
+    let ph = phases::classify(sz);
+    let differ: Vec<String> = sz
+        .groups
+        .iter()
+        .zip(&ph.phase)
+        .filter_map(|(g, p)| {
+            let k = main
+                .groups
+                .iter()
+                .position(|m| (m.lambda - g.lambda).abs() < 1e-6 * g.lambda)?;
+            let q = main_ph.phase[k];
+            (q != *p).then(|| {
+                format!(
+                    "{:.1} ({} here, {} at N_w = {w0:.0})",
+                    g.lambda,
+                    p.name(),
+                    q.name()
+                )
+            })
+        })
+        .collect();
+    let differ = if differ.is_empty() {
+        format!("every point reads the phase it reads at N_w = {w0:.0}")
+    } else {
+        format!(
+            "phases unlike N_w = {w0:.0}'s at the same Λ: {}",
+            differ.join(", ")
+        )
+    };
+    let points: Vec<String> = sz
+        .groups
+        .iter()
+        .zip(&ph.phase)
+        .map(|(g, p)| {
+            format!(
+                "{:.1} {} (minimum of C/C(0) at R = {} d, {})",
+                g.lambda,
+                p.name(),
+                sig(g.get(Key::VxCorrArgminOverHalf).mean * 0.5 * sz.width(), 3),
+                sig(g.get(Key::VxCorrMin).mean, 2)
+            )
+        })
+        .collect();
+    let lg = ph.lg.map_or(
+        "no LFP → GTP switch among these points".to_string(),
+        |t| format!("Λ_LG = {}", crate::format::num_err(t.estimate, t.error)),
+    );
+    format!(
+        "{}; {differ}; {lg} by the rule at L_x/2 = {:.0} (N_w = {w0:.0}: L_x/2 = {:.0}). The rule compares the position of C's minimum with L_x/2 (and reads any negative value there as a minimum, however shallow), so its reading depends on the box, and Λ_LG from it moves with N_w; the cusps and the collision-rate break do not depend on that reading.",
+        points.join("; "),
+        0.5 * sz.width(),
+        0.5 * w0
+    )
 }
 
 /// One size sweep of Figs. 16 and 17 against the main sweep.
