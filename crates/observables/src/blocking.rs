@@ -32,6 +32,44 @@ pub const MAX_COMPONENTS: usize = 12;
 /// Fewest blocks a level needs to be used as the fallback error.
 pub const MIN_FALLBACK_BLOCKS: u64 = 32;
 
+/// Fewest blocks a level needs to take part in the plateau test. Eight:
+/// the error at that level is uncertain by 27%, but a growing error
+/// (the share of a drift grows like the block size) shows most there.
+pub const PLATEAU_MIN_BLOCKS: u64 = 8;
+
+/// How far, in standard errors of an error at its block count, a larger
+/// block size's error may exceed the chosen one before the error counts as
+/// still growing. Two: a one-sided false alarm of about 2% per level,
+/// which only delays a stop by a check or so.
+pub const PLATEAU_Z: f64 = 2.0;
+
+/// The error of one blocked mean with what the blocking says of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlockedError {
+    /// The plateau-rule error (as [`Blocking::error`]).
+    pub error: f64,
+    /// The block size it was read at.
+    pub block_size: u64,
+    /// True if the block-size rule was met ([`Blocking::converged`]).
+    pub rule_met: bool,
+    /// True if, besides, no larger block size with at least
+    /// [`PLATEAU_MIN_BLOCKS`] blocks has an error above it by more than
+    /// [`PLATEAU_Z`] standard errors of an error: it has stopped growing.
+    pub plateau: bool,
+}
+
+/// True unless a level above `chosen` (with enough blocks) shows the error
+/// still growing: e_m <= e (1 + Z / sqrt(2 (blocks_m - 1))). The noise is
+/// scaled from the chosen error `e`, not from e_m, so that growth does not
+/// widen its own threshold.
+fn plateau_beyond(levels: &[LevelError], chosen: usize) -> bool {
+    let e = levels[chosen].error;
+    levels[chosen + 1..]
+        .iter()
+        .filter(|l| l.blocks >= PLATEAU_MIN_BLOCKS)
+        .all(|l| l.error <= e * (1.0 + PLATEAU_Z / (2.0 * (l.blocks as f64 - 1.0)).sqrt()))
+}
+
 /// Running block sums of a `k`-component series at every block size `2^l`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Blocking {
@@ -283,6 +321,20 @@ impl Blocking {
     pub fn converged(&self, w: &[f64]) -> bool {
         let levels = self.level_errors(w);
         matches!(self.choose(&levels), Some((_, true)))
+    }
+
+    /// The plateau-rule error of the mean of `w . x` and whether it can be
+    /// trusted (None with fewer than two samples): one pass over the levels,
+    /// cheap enough to call at every check of a stop rule.
+    pub fn assess(&self, w: &[f64]) -> Option<BlockedError> {
+        let levels = self.level_errors(w);
+        let (chosen, rule_met) = self.choose(&levels)?;
+        Some(BlockedError {
+            error: levels[chosen].error,
+            block_size: levels[chosen].block_size,
+            rule_met,
+            plateau: rule_met && plateau_beyond(&levels, chosen),
+        })
     }
 
     /// Appends `other`, a later stretch of the same series. Blocks are

@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::blocking::Blocking;
 use crate::system::System;
-use crate::{Accumulator, Estimate, Table};
+use crate::{Accumulator, Assessment, Estimate, Table};
 
 const COLL: usize = 0;
 const VN: usize = 1;
@@ -70,6 +70,73 @@ impl Events {
     /// Time observed: first to last sample.
     pub fn observed_time(&self) -> f64 {
         self.t_prev - self.t_first
+    }
+}
+
+/// The estimates the stop rule can name (the lid's exist only with a lid
+/// that is hit, which a scene check cannot know).
+pub const ASSESSABLE: [&str; 9] = [
+    "collision_rate",
+    "collision_frequency_per_disk",
+    "collision_loss_rate",
+    "floor_power",
+    "floor_hit_rate",
+    "mean_normal_speed",
+    "mean_normal_speed_sq",
+    "tc_elastic_fraction",
+    "pressure_z",
+];
+
+impl Events {
+    /// The value of estimate `name` and the weights of the linear series
+    /// whose blocked error is its error (None: unknown, or not defined
+    /// here: the lid's without lid hits, ratios without collisions, the
+    /// pressure outside a periodic box without gravity).
+    fn linear(&self, name: &str) -> Option<(f64, [f64; W])> {
+        let m = self.series.mean();
+        let lin = |a: usize, scale: f64| {
+            let mut w = [0.0; W];
+            w[a] = scale;
+            Some((m[a] * scale, w))
+        };
+        let ratio = |a: usize, c: usize| {
+            (m[c] > 0.0).then(|| {
+                let mut w = [0.0; W];
+                w[a] = 1.0 / m[c];
+                w[c] = -m[a] / (m[c] * m[c]);
+                (m[a] / m[c], w)
+            })
+        };
+        let n = self.system.n as f64;
+        match name {
+            "collision_rate" => lin(COLL, 1.0),
+            "collision_frequency_per_disk" => lin(COLL, 1.0 / n),
+            "collision_loss_rate" => lin(LOST, 1.0),
+            "floor_power" => lin(FLOOR_E, 1.0),
+            "floor_hit_rate" => lin(FLOOR_N, 1.0),
+            "lid_power" if m[LID_N] > 0.0 => lin(LID_E, 1.0),
+            "lid_hit_rate" if m[LID_N] > 0.0 => lin(LID_N, 1.0),
+            "mean_normal_speed" => ratio(VN, COLL),
+            "mean_normal_speed_sq" => ratio(VN2, COLL),
+            "tc_elastic_fraction" => ratio(TC, COLL),
+            "pressure_z" if self.system.periodic_y && self.system.g == 0.0 && m[KIN] > 0.0 => {
+                // Z = 1 + <virial rate> / (2 <K>).
+                let mut w = [0.0; W];
+                w[VIRIAL] = 0.5 / m[KIN];
+                w[KIN] = -0.5 * m[VIRIAL] / (m[KIN] * m[KIN]);
+                Some((1.0 + 0.5 * m[VIRIAL] / m[KIN], w))
+            }
+            _ => None,
+        }
+    }
+
+    /// Estimate `name` with its plateau flag, for the stop rule.
+    pub fn assess(&self, name: &str) -> Option<Assessment> {
+        if self.series.len() < 2 {
+            return None;
+        }
+        let (value, w) = self.linear(name)?;
+        Some(Assessment::new(value, self.series.assess(&w)))
     }
 }
 
@@ -146,25 +213,6 @@ impl Accumulator for Events {
         if b.len() < 2 {
             return;
         }
-        let m = b.mean();
-        let lin = |a: usize, scale: f64| {
-            let mut w = [0.0; W];
-            w[a] = scale;
-            Estimate {
-                value: m[a] * scale,
-                error: b.error(&w),
-            }
-        };
-        let ratio = |a: usize, c: usize| {
-            let mut w = [0.0; W];
-            w[a] = 1.0 / m[c];
-            w[c] = -m[a] / (m[c] * m[c]);
-            Estimate {
-                value: m[a] / m[c],
-                error: b.error(&w),
-            }
-        };
-        let n = self.system.n as f64;
         out.insert(
             "events_observed_time".into(),
             Estimate {
@@ -172,32 +220,11 @@ impl Accumulator for Events {
                 error: 0.0,
             },
         );
-        out.insert("collision_rate".into(), lin(COLL, 1.0));
-        out.insert("collision_frequency_per_disk".into(), lin(COLL, 1.0 / n));
-        out.insert("collision_loss_rate".into(), lin(LOST, 1.0));
-        out.insert("floor_power".into(), lin(FLOOR_E, 1.0));
-        out.insert("floor_hit_rate".into(), lin(FLOOR_N, 1.0));
-        if m[LID_N] > 0.0 {
-            out.insert("lid_power".into(), lin(LID_E, 1.0));
-            out.insert("lid_hit_rate".into(), lin(LID_N, 1.0));
-        }
-        if m[COLL] > 0.0 {
-            out.insert("mean_normal_speed".into(), ratio(VN, COLL));
-            out.insert("mean_normal_speed_sq".into(), ratio(VN2, COLL));
-            out.insert("tc_elastic_fraction".into(), ratio(TC, COLL));
-        }
-        if self.system.periodic_y && self.system.g == 0.0 && m[KIN] > 0.0 {
-            // Z = 1 + <virial rate> / (2 <K>).
-            let mut w = [0.0; W];
-            w[VIRIAL] = 0.5 / m[KIN];
-            w[KIN] = -0.5 * m[VIRIAL] / (m[KIN] * m[KIN]);
-            out.insert(
-                "pressure_z".into(),
-                Estimate {
-                    value: 1.0 + 0.5 * m[VIRIAL] / m[KIN],
-                    error: b.error(&w),
-                },
-            );
+        for name in ASSESSABLE.iter().chain(&["lid_power", "lid_hit_rate"]) {
+            if let Some((value, w)) = self.linear(name) {
+                let error = b.error(&w);
+                out.insert(name.to_string(), Estimate { value, error });
+            }
         }
     }
 

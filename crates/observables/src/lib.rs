@@ -14,9 +14,12 @@
 //! not asked for is never built and costs nothing, and the whole state
 //! serialises exactly for checkpoints. It never touches the dynamics and
 //! writes no files: results come back as [`Estimate`]s and [`Table`]s that
-//! the CLI writes as JSON and CSV.
+//! the CLI writes as JSON and CSV. The block-averaged estimates can also be
+//! assessed one by one mid-run ([`Observables::assess`]: value, error,
+//! plateau) for the stop rule by accuracy ([`judge`]).
 
 mod accumulator;
+mod accuracy;
 mod blocking;
 mod correlation;
 pub mod current;
@@ -45,7 +48,8 @@ mod two_component;
 mod vx_pdf;
 
 pub use accumulator::Accumulator;
-pub use blocking::{Blocking, LevelError};
+pub use accuracy::{Assessment, Tolerance, Verdict, judge};
+pub use blocking::{BlockedError, Blocking, LevelError, PLATEAU_MIN_BLOCKS, PLATEAU_Z};
 pub use fit::{FitResult, Held, fit};
 pub use set::{Observables, SamplesOnly};
 pub use spec::{

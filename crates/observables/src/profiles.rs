@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::blocking::Blocking;
 use crate::layers::{Layer, LayerGrid, ceil_i64};
-use crate::{Accumulator, Estimate, Table};
+use crate::{Accumulator, Assessment, Estimate, Table};
 
 const AREA: usize = 0;
 const COUNT: usize = 1;
@@ -28,6 +28,26 @@ const VX2: usize = 2;
 const VY2: usize = 3;
 const VX4: usize = 4;
 const W: usize = 5;
+
+/// The block-averaged estimates of the profiles the stop rule can name
+/// (the heights' errors are a quantisation, not a blocked error).
+pub const ASSESSABLE: [&str; 5] = [
+    "a_max",
+    "flatness_at_h_amax",
+    "flatness_max",
+    "packing_fraction_at_h_fmax",
+    "profile_overflow_fraction",
+];
+
+/// A layer's quantities, in the order of [`Profiles::linear`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Quantity {
+    PackingFraction,
+    NumberDensity,
+    TemperatureX,
+    TemperatureY,
+    Flatness,
+}
 
 /// Thresholds of the H_fmax search.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -134,64 +154,88 @@ impl Profiles {
         self.scratch.len()
     }
 
-    /// Results of layer `j` (NaN where a layer saw no centre).
-    pub fn layer(&self, j: usize) -> LayerValues {
+    /// The values of layer `j`'s five quantities (packing fraction,
+    /// number density, T_x, T_y, flatness, in the order of [`Quantity`])
+    /// and the weights of the linear series whose blocked errors are theirs.
+    fn linear(&self, j: usize) -> ([f64; 5], [[f64; W]; 5]) {
         let n = self.samples as f64;
         let mut m = [0.0; W];
         for (a, x) in m.iter_mut().enumerate() {
             *x = (self.totals[j][a] + self.scratch[j][a]) / n;
         }
-        let b = &self.blocks[j];
         let norm = 1.0 / (self.width * self.grid.thickness);
-        let err = |w: [f64; W]| {
-            if w.iter().all(|x| x.is_finite()) {
-                b.error(&w)
-            } else {
-                f64::NAN
-            }
-        };
-        let mut w = [0.0; W];
-        w[AREA] = norm;
-        let packing_fraction = Estimate {
-            value: m[AREA] * norm,
-            error: err(w),
-        };
-        let mut w = [0.0; W];
-        w[COUNT] = norm;
-        let number_density = Estimate {
-            value: m[COUNT] * norm,
-            error: err(w),
-        };
+        let mut values = [0.0; 5];
+        let mut ws = [[0.0; W]; 5];
+        values[Quantity::PackingFraction as usize] = m[AREA] * norm;
+        ws[Quantity::PackingFraction as usize][AREA] = norm;
+        values[Quantity::NumberDensity as usize] = m[COUNT] * norm;
+        ws[Quantity::NumberDensity as usize][COUNT] = norm;
         let c = m[COUNT];
-        let ratio = |a: usize| {
-            let mut w = [0.0; W];
+        for (q, a) in [(Quantity::TemperatureX, VX2), (Quantity::TemperatureY, VY2)] {
+            let w = &mut ws[q as usize];
             w[a] = 1.0 / c;
             w[COUNT] = -m[a] / (c * c);
-            Estimate {
-                value: m[a] / c,
-                error: err(w),
-            }
-        };
-        let temperature_x = ratio(VX2);
-        let temperature_y = ratio(VY2);
+            values[q as usize] = m[a] / c;
+        }
         // f = m4 c / m2^2.
         let (m2, m4) = (m[VX2], m[VX4]);
-        let mut w = [0.0; W];
+        let w = &mut ws[Quantity::Flatness as usize];
         w[VX4] = c / (m2 * m2);
         w[COUNT] = m4 / (m2 * m2);
         w[VX2] = -2.0 * m4 * c / (m2 * m2 * m2);
-        let flatness = Estimate {
-            value: m4 * c / (m2 * m2),
-            error: err(w),
+        values[Quantity::Flatness as usize] = m4 * c / (m2 * m2);
+        (values, ws)
+    }
+
+    /// Results of layer `j` (NaN where a layer saw no centre).
+    pub fn layer(&self, j: usize) -> LayerValues {
+        let b = &self.blocks[j];
+        let (values, ws) = self.linear(j);
+        let e = |q: Quantity| Estimate {
+            value: values[q as usize],
+            error: if ws[q as usize].iter().all(|x| x.is_finite()) {
+                b.error(&ws[q as usize])
+            } else {
+                f64::NAN
+            },
         };
         LayerValues {
-            packing_fraction,
-            number_density,
-            temperature_x,
-            temperature_y,
-            flatness,
+            packing_fraction: e(Quantity::PackingFraction),
+            number_density: e(Quantity::NumberDensity),
+            temperature_x: e(Quantity::TemperatureX),
+            temperature_y: e(Quantity::TemperatureY),
+            flatness: e(Quantity::Flatness),
             count: self.totals[j][COUNT] + self.scratch[j][COUNT],
         }
+    }
+
+    /// Quantity `q` of layer `j` with its plateau flag.
+    fn assess_layer(&self, j: usize, q: Quantity) -> Assessment {
+        let (values, ws) = self.linear(j);
+        let w = &ws[q as usize];
+        if w.iter().all(|x| x.is_finite()) {
+            Assessment::new(values[q as usize], self.blocks[j].assess(w))
+        } else {
+            Assessment::unknown(values[q as usize])
+        }
+    }
+
+    /// Estimate `name` (one of [`ASSESSABLE`]) with its plateau flag, for
+    /// the stop rule: the extremes' layers are found as for the summary.
+    pub fn assess(&self, name: &str) -> Option<Assessment> {
+        if name == "profile_overflow_fraction" {
+            return (!self.overflow.is_empty() && !self.grid.periodic)
+                .then(|| Assessment::new(self.overflow.mean_of(0), self.overflow.assess(&[1.0])));
+        }
+        let x = self.extremes()?;
+        let (j, q) = match name {
+            "a_max" => (x.amax_layer, Quantity::PackingFraction),
+            "flatness_at_h_amax" => (x.amax_layer, Quantity::Flatness),
+            "flatness_max" => (x.fmax_layer?, Quantity::Flatness),
+            "packing_fraction_at_h_fmax" => (x.fmax_layer?, Quantity::PackingFraction),
+            _ => return None,
+        };
+        Some(self.assess_layer(j, q))
     }
 
     /// The uncertainty of the height of a maximum at layer `best` of the

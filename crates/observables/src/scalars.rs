@@ -7,7 +7,7 @@ use edisks_engine::Snapshot;
 use serde::{Deserialize, Serialize};
 
 use crate::blocking::Blocking;
-use crate::{Accumulator, Estimate};
+use crate::{Accumulator, Assessment, Estimate};
 
 /// Components of the per-sample series, in order.
 const K: usize = 0; // K/N = (m/2N) sum v^2
@@ -40,6 +40,55 @@ impl Scalars {
     }
 }
 
+/// The estimates, in the order they are reported; all block averaged.
+pub const ASSESSABLE: [&str; 6] = [
+    "kinetic_energy_per_disk",
+    "temperature_x",
+    "temperature_y",
+    "potential_energy_per_disk",
+    "mean_height",
+    "mu",
+];
+
+impl Scalars {
+    /// The value of estimate `name` and the weights of the linear series
+    /// whose blocked error is its error (None: unknown name, or mu
+    /// without gravity, where it is undefined).
+    fn linear(&self, name: &str) -> Option<(f64, [f64; 5])> {
+        let b = &self.series;
+        let unit = |a: usize| {
+            let mut w = [0.0; 5];
+            w[a] = 1.0;
+            Some((b.mean_of(a), w))
+        };
+        match name {
+            "kinetic_energy_per_disk" => unit(K),
+            "temperature_x" => unit(TX),
+            "temperature_y" => unit(TY),
+            "potential_energy_per_disk" => unit(U),
+            "mean_height" => unit(Y),
+            // mu = <K>/<U>, a ratio of time averages, error by the delta
+            // method on the blocked (K, U) series.
+            "mu" => {
+                let (k, u) = self.energies();
+                (self.g != 0.0 && u != 0.0).then(|| {
+                    let mut w = [0.0; 5];
+                    w[K] = 1.0 / u;
+                    w[U] = -k / (u * u);
+                    (k / u, w)
+                })
+            }
+            _ => None,
+        }
+    }
+
+    /// Estimate `name` with its plateau flag, for the stop rule.
+    pub fn assess(&self, name: &str) -> Option<Assessment> {
+        let (value, w) = self.linear(name)?;
+        Some(Assessment::new(value, self.series.assess(&w)))
+    }
+}
+
 impl Accumulator for Scalars {
     fn sample(&mut self, s: &Snapshot<'_>) {
         let n = s.positions.len();
@@ -65,35 +114,11 @@ impl Accumulator for Scalars {
         if self.series.is_empty() {
             return;
         }
-        let b = &self.series;
-        let one = |name: &str, a: usize, out: &mut BTreeMap<String, Estimate>| {
-            out.insert(
-                name.into(),
-                Estimate {
-                    value: b.mean_of(a),
-                    error: b.error_of(a),
-                },
-            );
-        };
-        one("kinetic_energy_per_disk", K, out);
-        one("temperature_x", TX, out);
-        one("temperature_y", TY, out);
-        one("potential_energy_per_disk", U, out);
-        one("mean_height", Y, out);
-        // mu = <K>/<U>, a ratio of time averages, error by the delta method
-        // on the blocked (K, U) series. Undefined without gravity: omitted.
-        let (k, u) = self.energies();
-        if self.g != 0.0 && u != 0.0 {
-            let mut w = [0.0; 5];
-            w[K] = 1.0 / u;
-            w[U] = -k / (u * u);
-            out.insert(
-                "mu".into(),
-                Estimate {
-                    value: k / u,
-                    error: b.error(&w),
-                },
-            );
+        for name in ASSESSABLE {
+            if let Some((value, w)) = self.linear(name) {
+                let error = self.series.error(&w);
+                out.insert(name.into(), Estimate { value, error });
+            }
         }
     }
 

@@ -26,7 +26,7 @@ use crate::system::System;
 use crate::time_series::TimeSeries;
 use crate::two_component::TwoComponent;
 use crate::vx_pdf::VxPdf;
-use crate::{Accumulator, Estimate, ObservablesError, ObservablesSpec, Table};
+use crate::{Accumulator, Assessment, Estimate, ObservablesError, ObservablesSpec, Table};
 
 /// Every requested measurement, fed by the engine.
 ///
@@ -258,6 +258,45 @@ impl Observables {
             fixed: fit(hist, pdf.bins(), held),
             jackknife,
         })
+    }
+
+    /// The estimates a stop rule by accuracy may name for `spec` on the
+    /// system `info`: those with a blocked error that the measurements
+    /// asked for will report (fits, heights and counts excluded).
+    pub fn assessable(spec: &ObservablesSpec, info: &SystemInfo) -> Vec<&'static str> {
+        let mut out: Vec<&'static str> = crate::scalars::ASSESSABLE
+            .into_iter()
+            .filter(|&n| n != "mu" || info.g != 0.0)
+            .collect();
+        if spec.profiles.enabled {
+            out.extend(
+                crate::profiles::ASSESSABLE
+                    .into_iter()
+                    .filter(|&n| n != "profile_overflow_fraction" || !info.periodic_y),
+            );
+        }
+        if spec.events.enabled {
+            out.extend(
+                crate::events::ASSESSABLE
+                    .into_iter()
+                    .filter(|&n| n != "pressure_z" || (info.periodic_y && info.g == 0.0)),
+            );
+        }
+        out
+    }
+
+    /// Estimate `name` as the stop rule sees it (value, error, plateau),
+    /// computed for that one name: cheap enough to ask at every check of a
+    /// run. None before the measurement has data, or for a name it does
+    /// not report (see [`Observables::assessable`]).
+    pub fn assess(&self, name: &str) -> Option<Assessment> {
+        if let Some(a) = self.scalars.assess(name) {
+            return Some(a);
+        }
+        if let Some(a) = self.profiles.as_ref().and_then(|p| p.assess(name)) {
+            return Some(a);
+        }
+        self.events.as_ref().and_then(|e| e.assess(name))
     }
 
     /// Time-averaged scalars with errors, by name (e.g. `kinetic_energy_per_disk`).

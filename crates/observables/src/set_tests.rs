@@ -435,3 +435,43 @@ fn fit_errors_from_segments_cover_the_spread_of_repeats_of_correlated_counts() {
         );
     }
 }
+
+#[test]
+fn every_assessable_name_is_reported_with_the_summary_value_and_error() {
+    // The stop rule reads its estimates one by one; they must be the very
+    // numbers the summary reports (bit for bit), for every name it allows.
+    let info = bed();
+    let spec = all_on();
+    let mut o = Observables::new(&spec, &info).unwrap();
+    assert!(o.assess("a_max").is_none(), "nothing measured yet");
+    run(&mut o, &info, 9, 0, 300);
+    let est = o.estimates();
+    let names = Observables::assessable(&spec, &info);
+    assert!(names.contains(&"a_max") && names.contains(&"collision_rate"));
+    assert!(names.contains(&"mu") && !names.contains(&"pressure_z"));
+    for name in &names {
+        let a = o
+            .assess(name)
+            .unwrap_or_else(|| panic!("{name} not assessed"));
+        let e = est[*name];
+        assert_eq!(a.value.to_bits(), e.value.to_bits(), "{name}");
+        assert_eq!(a.error.to_bits(), e.error.to_bits(), "{name}");
+    }
+    for other in ["h_amax", "fit_flatness", "events_observed_time", "nope"] {
+        assert!(
+            !names.contains(&other) && o.assess(other).is_none(),
+            "{other}"
+        );
+    }
+    // Without the measurements, their names are not offered.
+    let bare = ObservablesSpec {
+        profiles: crate::ProfilesSpec {
+            enabled: false,
+            ..Default::default()
+        },
+        ..ObservablesSpec::default()
+    };
+    let names = Observables::assessable(&bare, &info);
+    assert!(!names.contains(&"a_max") && !names.contains(&"collision_rate"));
+    assert!(names.contains(&"kinetic_energy_per_disk"));
+}
