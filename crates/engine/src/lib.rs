@@ -38,8 +38,8 @@ pub use error::{EngineError, SceneError};
 pub use init::Configuration;
 pub use observer::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
 pub use scene::{
-    BoxKind, BoxSpec, CollisionSpec, FloorSpec, GravitySpec, RunSpec, Scene, StartKind, StartSpec,
-    TopSpec,
+    BoxKind, BoxSpec, CollisionSpec, ErrorTarget, FloorSpec, GravitySpec, RunSpec, Scene,
+    StartKind, StartSpec, TopSpec,
 };
 pub use simulation::{Audit, Counters, Ledger, Limits, QueueCounts, Simulation, Stop};
 pub use validate::Resolved;

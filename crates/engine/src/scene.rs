@@ -4,6 +4,8 @@
 //! errors) and what `summary.json` records as the scene that was run.
 //! [`Scene::validate`] checks every range and names the offending key.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 /// A complete description of the physics and the run (observables aside).
@@ -250,6 +252,121 @@ pub struct RunSpec {
     /// Smallest cell edge in diameters (>= 1).
     #[serde(default = "one")]
     pub cell_size: f64,
+    /// Stop production by accuracy: estimate name -> target error. The
+    /// production lengths above are then the maximum. The engine never
+    /// reads it (the run driver does); absent, nothing is written for it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<BTreeMap<String, ErrorTarget>>,
+    /// With `until`: production runs at least this many collisions per
+    /// particle before accuracy may end it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_min_collisions_per_particle: Option<f64>,
+    /// With `until`: production runs at least this long (tau).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_min_time: Option<f64>,
+}
+
+/// The error asked of one estimate by `run.until`: a bare number is a
+/// relative error; `{ rel = .. }`, `{ abs = .. }` or both (then the looser
+/// of the two, `max(rel |value|, abs)`, so that an estimate near zero can
+/// still be met) spell it out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ErrorTarget {
+    /// `name = 0.01`: error <= 0.01 |value|.
+    Relative(f64),
+    /// `name = { rel = .., abs = .. }`, at least one of them given.
+    Bounds {
+        /// Relative error.
+        rel: Option<f64>,
+        /// Absolute error, in the estimate's units.
+        abs: Option<f64>,
+    },
+}
+
+impl ErrorTarget {
+    /// The relative part, if any.
+    pub fn rel(&self) -> Option<f64> {
+        match *self {
+            ErrorTarget::Relative(r) => Some(r),
+            ErrorTarget::Bounds { rel, .. } => rel,
+        }
+    }
+
+    /// The absolute part, if any.
+    pub fn abs(&self) -> Option<f64> {
+        match *self {
+            ErrorTarget::Relative(_) => None,
+            ErrorTarget::Bounds { abs, .. } => abs,
+        }
+    }
+}
+
+impl Serialize for ErrorTarget {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match *self {
+            ErrorTarget::Relative(r) => s.serialize_f64(r),
+            ErrorTarget::Bounds { rel, abs } => {
+                let len = usize::from(rel.is_some()) + usize::from(abs.is_some());
+                let mut m = s.serialize_map(Some(len))?;
+                if let Some(r) = rel {
+                    m.serialize_entry("rel", &r)?;
+                }
+                if let Some(a) = abs {
+                    m.serialize_entry("abs", &a)?;
+                }
+                m.end()
+            }
+        }
+    }
+}
+
+// By hand rather than `untagged`: serde's untagged error ("did not match
+// any variant") would not say what is expected.
+impl<'de> Deserialize<'de> for ErrorTarget {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = ErrorTarget;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a relative error (a number) or a table { rel = .., abs = .. }")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<ErrorTarget, E> {
+                Ok(ErrorTarget::Relative(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<ErrorTarget, E> {
+                Ok(ErrorTarget::Relative(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ErrorTarget, E> {
+                Ok(ErrorTarget::Relative(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<ErrorTarget, A::Error> {
+                use serde::de::Error;
+                let (mut rel, mut abs) = (None, None);
+                while let Some(key) = map.next_key::<String>()? {
+                    let (name, slot) = match key.as_str() {
+                        "rel" => ("rel", &mut rel),
+                        "abs" => ("abs", &mut abs),
+                        _ => return Err(A::Error::unknown_field(&key, &["rel", "abs"])),
+                    };
+                    if slot.is_some() {
+                        return Err(A::Error::duplicate_field(name));
+                    }
+                    *slot = Some(map.next_value::<f64>()?);
+                }
+                if rel.is_none() && abs.is_none() {
+                    return Err(A::Error::custom(
+                        "an error target needs `rel` or `abs` (or both)",
+                    ));
+                }
+                Ok(ErrorTarget::Bounds { rel, abs })
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 fn default_seed() -> u64 {
@@ -272,6 +389,9 @@ impl Default for RunSpec {
             checkpoint_seconds: None,
             rebase_interval: default_rebase(),
             cell_size: 1.0,
+            until: None,
+            until_min_collisions_per_particle: None,
+            until_min_time: None,
         }
     }
 }

@@ -5,6 +5,8 @@
 //! an exact count or time: the phase switch and the end of production are
 //! engine limits (collision counts, absolute times), and chunk boundaries
 //! fall on multiples of `CHUNK` events counted since the start of the run.
+//! The stop by accuracy (`run.until`) is judged only at those boundaries,
+//! from the measurements alone (and what ended production is checkpointed).
 //! So a run continued from any checkpoint takes the same path as one that
 //! was never interrupted, bit for bit.
 
@@ -12,16 +14,16 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use edisks_engine::{EngineError, Limits, Simulation, StartKind, Stop, SystemInfo};
-use edisks_observables::Observables;
+use edisks_observables::{Assessment, Observables, Tolerance, Verdict, judge};
 
 use crate::configuration::read_xyz_frame;
 use crate::error::{Result, RunError, input, input_at};
 use crate::locate::Source;
 use crate::monitor::{Monitor, Status, StopRequest};
 use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, STATE, SUMMARY, Staging};
-use crate::run_file::{self, Mark, Phase, RunState};
+use crate::run_file::{self, Mark, Phase, RunState, StoppedBy};
 use crate::scene_file::{self, LoadedScene, SceneFile};
-use crate::summary::{self, Inputs, Summary};
+use crate::summary::{self, Inputs, Summary, UntilReport};
 use crate::trajectory::Trajectory;
 
 /// Events per chunk: small enough for a responsive progress bar and Ctrl-C,
@@ -108,6 +110,8 @@ pub fn run_new(
         monitor,
         warned: false,
         trajectory: None,
+        goals: goals(&loaded.file),
+        stopped_by: None,
         _lock: lock,
     };
     driver.go()
@@ -244,6 +248,8 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
     };
     let driver = Driver {
         sim,
+        goals: goals(&state.scene),
+        stopped_by: state.stopped_by,
         scene: state.scene,
         scene_path: state.scene_path,
         overrides: state.overrides,
@@ -261,6 +267,23 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         _lock: lock,
     };
     driver.go()
+}
+
+/// `run.until` as (name, tolerance), in name order.
+fn goals(scene: &SceneFile) -> Vec<(String, Tolerance)> {
+    scene
+        .run
+        .until
+        .iter()
+        .flatten()
+        .map(|(name, t)| {
+            let tolerance = Tolerance {
+                rel: t.rel(),
+                abs: t.abs(),
+            };
+            (name.clone(), tolerance)
+        })
+        .collect()
 }
 
 fn check_interval(s: Option<f64>) -> Result<()> {
@@ -311,6 +334,10 @@ struct Driver<'m> {
     monitor: &'m mut dyn Monitor,
     warned: bool,
     trajectory: Option<Trajectory>,
+    /// `run.until`'s estimates and their tolerances (empty without it).
+    goals: Vec<(String, Tolerance)>,
+    /// What ended production (with `run.until` only).
+    stopped_by: Option<StoppedBy>,
     /// Held to the end: no second run writes into the folder meanwhile.
     _lock: std::fs::File,
 }
@@ -348,7 +375,12 @@ impl Driver<'_> {
                         _ => true,
                     };
                     if ended || self.sim.counters().collisions >= until_collisions {
-                        self.phase = Phase::Done;
+                        self.end_production(StoppedBy::Length);
+                    } else if stop == Stop::Events && self.accuracy_reached() {
+                        // Only at chunk boundaries (a multiple of CHUNK
+                        // events since the start of the run): the same
+                        // points in a continued run, so the same stop.
+                        self.end_production(StoppedBy::Accuracy);
                     }
                 }
                 Phase::Done => break,
@@ -410,6 +442,49 @@ impl Driver<'_> {
             .production_time
             .map_or(f64::INFINITY, |t| start.time + t);
         (c, t)
+    }
+
+    fn end_production(&mut self, by: StoppedBy) {
+        self.phase = Phase::Done;
+        if !self.goals.is_empty() {
+            self.stopped_by = Some(by);
+        }
+    }
+
+    /// The stop rule by accuracy: past the minimum length, every named
+    /// estimate within its error on a plateau. A pure function of the
+    /// simulated state.
+    fn accuracy_reached(&self) -> bool {
+        if self.goals.is_empty() {
+            return false;
+        }
+        let run = &self.scene.run;
+        let start = self.production_start.expect("production has a start");
+        let collisions = self.sim.counters().collisions - start.counters.collisions;
+        if run
+            .until_min_collisions_per_particle
+            .is_some_and(|c| collisions < (c * self.n()).round() as u64)
+            || run
+                .until_min_time
+                .is_some_and(|t| self.sim.time() - start.time < t)
+        {
+            return false;
+        }
+        self.verdicts().iter().all(|(_, v)| v.met)
+    }
+
+    /// Each named estimate judged now.
+    fn verdicts(&self) -> Vec<(String, Verdict)> {
+        let obs = self.sim.observer();
+        self.goals
+            .iter()
+            .map(|(name, t)| {
+                let a = obs
+                    .assess(name)
+                    .unwrap_or_else(|| Assessment::unknown(f64::NAN));
+                (name.clone(), judge(a, *t))
+            })
+            .collect()
     }
 
     fn mark(&self) -> Mark {
@@ -501,6 +576,7 @@ impl Driver<'_> {
             engine: self.sim.checkpoint(),
             observables: self.sim.observer().clone(),
             trajectory: None,
+            stopped_by: self.stopped_by,
         }
     }
 
@@ -547,6 +623,8 @@ impl Driver<'_> {
             estimates: obs.estimates(),
             audit: self.sim.audit(),
             files,
+            until: (!self.goals.is_empty())
+                .then(|| UntilReport::new(self.stopped_by, &self.verdicts())),
         })
     }
 
@@ -606,8 +684,13 @@ impl Driver<'_> {
         let start = self.production_start.map_or(0, |m| m.counters.collisions);
         let prod = c.collisions - start;
         let wall = self.wall_seconds();
+        let stopped = match self.stopped_by {
+            Some(StoppedBy::Accuracy) => " (stopped by accuracy)",
+            Some(StoppedBy::Length) => " (stopped by length)",
+            None => "",
+        };
         let line = format!(
-            "{}: {} disks, {} collisions ({:.4} per disk) over t = {} in {:.1} s; results in {}",
+            "{}: {} disks, {} collisions ({:.4} per disk){stopped} over t = {} in {:.1} s; results in {}",
             self.scene_path,
             self.info.n,
             prod,

@@ -41,6 +41,16 @@ impl Phase {
     }
 }
 
+/// What ended the production of a run with `run.until`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StoppedBy {
+    /// Every named estimate reached its error on a plateau.
+    Accuracy,
+    /// The maximum length (`run.production_*`) came first.
+    Length,
+}
+
 /// The system's counters at an instant (the start of production).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mark {
@@ -77,6 +87,9 @@ pub struct RunState {
     pub engine: Checkpoint,
     /// The measurements so far.
     pub observables: Observables,
+    /// What ended production, once it has ended (only with `run.until`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped_by: Option<StoppedBy>,
     /// How far the trajectory had got (absent without one, or before
     /// production).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -5,10 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use edisks_engine::{
-    BoxKind, BoxSpec, CollisionSpec, GravitySpec, Resolved, RunSpec, Scene, SceneError, StartSpec,
-    SystemInfo,
+    BoxKind, BoxSpec, CollisionSpec, ErrorTarget, GravitySpec, Resolved, RunSpec, Scene,
+    SceneError, StartSpec, SystemInfo,
 };
-use edisks_observables::ObservablesSpec;
+use edisks_observables::{Observables as ObservablesSet, ObservablesSpec};
 use serde::{Deserialize, Serialize};
 use toml::{Table, Value};
 
@@ -193,6 +193,7 @@ pub fn validate(
     file.observables
         .validate(&info)
         .map_err(|e| input_at(e.key(), format!("{}: {e}", at(e.key()))))?;
+    validate_until(&file, &info, &at)?;
     Ok(LoadedScene {
         file,
         scene,
@@ -202,6 +203,104 @@ pub fn validate(
         overrides,
         path: path.to_path_buf(),
     })
+}
+
+/// `run.until`: names the observables report with a blocked error,
+/// positive targets, and minimum lengths within the maximum.
+fn validate_until(file: &SceneFile, info: &SystemInfo, at: &dyn Fn(&str) -> String) -> Result<()> {
+    let run = &file.run;
+    let mins = [
+        (
+            "run.until_min_collisions_per_particle",
+            run.until_min_collisions_per_particle,
+            "run.production_collisions_per_particle",
+            run.production_collisions_per_particle,
+        ),
+        (
+            "run.until_min_time",
+            run.until_min_time,
+            "run.production_time",
+            run.production_time,
+        ),
+    ];
+    let Some(until) = &run.until else {
+        if let Some((key, ..)) = mins.iter().find(|m| m.1.is_some()) {
+            return Err(input_at(
+                key,
+                format!(
+                    "{}: {key} is the minimum length of run.until, which is not given",
+                    at(key)
+                ),
+            ));
+        }
+        return Ok(());
+    };
+    if until.is_empty() {
+        return Err(input_at(
+            "run.until",
+            format!(
+                "{}: run.until names no estimate (e.g. run.until = {{ a_max = 0.005 }})",
+                at("run.until")
+            ),
+        ));
+    }
+    let names = ObservablesSet::assessable(&file.observables, info);
+    for (name, target) in until {
+        let key = format!("run.until.{name}");
+        if !names.contains(&name.as_str()) {
+            return Err(input_at(
+                &key,
+                format!(
+                    "{}: {key}: not an estimate run.until can name in this scene (one with a \
+                     block-average error among the measurements asked for): {}",
+                    at(&key),
+                    names.join(", ")
+                ),
+            ));
+        }
+        let parts = match target {
+            ErrorTarget::Relative(r) => vec![(key.clone(), *r)],
+            ErrorTarget::Bounds { rel, abs } => [("rel", *rel), ("abs", *abs)]
+                .into_iter()
+                .filter_map(|(p, v)| Some((format!("{key}.{p}"), v?)))
+                .collect(),
+        };
+        for (key, v) in parts {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(input_at(
+                    &key,
+                    format!(
+                        "{}: {key} = {v} is out of range: allowed is a finite number > 0",
+                        at(&key)
+                    ),
+                ));
+            }
+        }
+    }
+    for (key, min, max_key, max) in mins {
+        let Some(min) = min else { continue };
+        if !(min.is_finite() && min >= 0.0) {
+            return Err(input_at(
+                key,
+                format!(
+                    "{}: {key} = {min} is out of range: allowed is a finite number >= 0",
+                    at(key)
+                ),
+            ));
+        }
+        if let Some(max) = max
+            && min > max
+        {
+            return Err(input_at(
+                key,
+                format!(
+                    "{}: {key} = {min} is more than the maximum {max_key} = {max}",
+                    at(key)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn deserialize(table: &Table, source: &Source, overrides: &[Override]) -> Result<SceneFile> {
@@ -404,5 +503,88 @@ mod tests {
             &[],
         ));
         assert!(m.contains(".toml:11: missing key run.production"), "{m}");
+    }
+
+    #[test]
+    fn until_parses_in_the_file_and_as_an_override() {
+        let text = GOOD.replace(
+            "production_time = 10",
+            "production_time = 10\nuntil = { a_max = 0.02, mu = { abs = 1e-4 } }",
+        );
+        let s = load_text(&text, &[]).unwrap();
+        let until = s.file.run.until.as_ref().unwrap();
+        assert_eq!(until["a_max"], ErrorTarget::Relative(0.02));
+        assert_eq!(
+            until["mu"],
+            ErrorTarget::Bounds {
+                rel: None,
+                abs: Some(1e-4)
+            }
+        );
+        let s = load_text(
+            GOOD,
+            &[
+                "run.until={ flatness_max = { rel = 0.01, abs = 0.05 } }",
+                "run.until_min_time=2",
+            ],
+        )
+        .unwrap();
+        let t = s.file.run.until.as_ref().unwrap()["flatness_max"];
+        assert_eq!((t.rel(), t.abs()), (Some(0.01), Some(0.05)));
+        // Without until nothing of it is written back (summaries unchanged).
+        let plain = toml::to_string(&load_text(GOOD, &[]).unwrap().file).unwrap();
+        assert!(!plain.contains("until"), "{plain}");
+    }
+
+    #[test]
+    fn bad_until_is_refused_with_its_key() {
+        let key_of = |sets: &[&str]| {
+            let e = load_text(GOOD, sets).unwrap_err();
+            let m = e.to_string();
+            (e.as_input().and_then(|i| i.key.clone()), m)
+        };
+        let (key, m) = key_of(&["run.until={ f_hfmax = 0.02 }"]);
+        assert_eq!(key.as_deref(), Some("run.until.f_hfmax"), "{m}");
+        assert!(m.contains("flatness_max") && m.contains("a_max"), "{m}");
+        // Not a blocked error: a height's error is its layer quantisation.
+        let (key, _) = key_of(&["run.until={ h_amax = 0.02 }"]);
+        assert_eq!(key.as_deref(), Some("run.until.h_amax"));
+        let (key, m) = key_of(&["run.until={ a_max = 0 }"]);
+        assert_eq!(key.as_deref(), Some("run.until.a_max"), "{m}");
+        assert!(m.contains("run.until.a_max = 0 is out of range"), "{m}");
+        let (key, m) = key_of(&["run.until={ a_max = { abs = -1 } }"]);
+        assert_eq!(key.as_deref(), Some("run.until.a_max.abs"), "{m}");
+        let (key, m) = key_of(&["run.until={ a_max = { tol = 1 } }"]);
+        assert!(m.contains("unknown field `tol`"), "{m}");
+        assert!(key.is_some_and(|k| k.starts_with("run.until")), "{m}");
+        let (_, m) = key_of(&["run.until={ a_max = {} }"]);
+        assert!(m.contains("needs `rel` or `abs`"), "{m}");
+        let (key, _) = key_of(&["run.until={}"]);
+        assert_eq!(key.as_deref(), Some("run.until"));
+        let (key, m) = key_of(&["run.until={ a_max = 0.1 }", "run.until_min_time=11"]);
+        assert_eq!(key.as_deref(), Some("run.until_min_time"), "{m}");
+        assert!(
+            m.contains("is more than the maximum run.production_time = 10"),
+            "{m}"
+        );
+        let (key, _) = key_of(&["run.until_min_collisions_per_particle=5"]);
+        assert_eq!(
+            key.as_deref(),
+            Some("run.until_min_collisions_per_particle")
+        );
+        // Gravity-free: mu is undefined, so it cannot be asked for.
+        let e = load_text(
+            &GOOD.replace("lambda = 25", "g = 0"),
+            &[
+                "box.top={ rule = \"lid\", height = 20 }",
+                "run.until={ mu = 0.1 }",
+            ],
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.as_input().and_then(|i| i.key.as_deref()),
+            Some("run.until.mu"),
+            "{e}"
+        );
     }
 }

@@ -5,11 +5,11 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use edisks_engine::{Audit, Counters, Ledger};
-use edisks_observables::Estimate;
+use edisks_observables::{Estimate, Verdict};
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::run_file::{self, Mark, Phase};
+use crate::run_file::{self, Mark, Phase, StoppedBy};
 use crate::scene_file::SceneFile;
 
 /// Estimates that get a plain top-level key (value) and an `errors` entry.
@@ -84,6 +84,9 @@ pub struct Summary {
     pub errors: BTreeMap<String, Option<f64>>,
     /// Every other estimate of the observables.
     pub estimates: BTreeMap<String, EstimateJson>,
+    /// The stop rule by accuracy, with `run.until` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub until: Option<UntilReport>,
     /// Counts over the whole run (relaxation included).
     pub total: Totals,
     /// The production phase's start.
@@ -114,6 +117,57 @@ pub struct EstimateJson {
     pub value: Option<f64>,
     /// Its standard error.
     pub error: Option<f64>,
+}
+
+/// `run.until` at the end of the run: what ended it, and each named
+/// estimate as the rule judged it there (at an accuracy stop, the check
+/// that stopped the run).
+#[derive(Debug, Serialize)]
+pub struct UntilReport {
+    /// "accuracy" or "length"; null while the run is unfinished.
+    pub stopped_by: Option<StoppedBy>,
+    /// Estimate name -> the rule's verdict.
+    pub estimates: BTreeMap<String, UntilEstimate>,
+}
+
+/// One named estimate as the stop rule judged it.
+#[derive(Debug, Serialize)]
+pub struct UntilEstimate {
+    /// The mean.
+    pub value: Option<f64>,
+    /// Its block-average error.
+    pub error: Option<f64>,
+    /// The absolute error asked for at this value.
+    pub target: Option<f64>,
+    /// Whether the blocking had reached a plateau.
+    pub plateau: bool,
+    /// Error within target, on a plateau.
+    pub met: bool,
+}
+
+impl UntilReport {
+    /// The report of `verdicts` (name, verdict).
+    pub fn new(stopped_by: Option<StoppedBy>, verdicts: &[(String, Verdict)]) -> Self {
+        let estimates = verdicts
+            .iter()
+            .map(|(name, v)| {
+                (
+                    name.clone(),
+                    UntilEstimate {
+                        value: finite(v.value),
+                        error: finite(v.error),
+                        target: finite(v.allowed),
+                        plateau: v.plateau,
+                        met: v.met,
+                    },
+                )
+            })
+            .collect();
+        UntilReport {
+            stopped_by,
+            estimates,
+        }
+    }
 }
 
 /// Whole-run counts.
@@ -172,6 +226,8 @@ pub struct Inputs<'a> {
     pub audit: Audit,
     /// Files written.
     pub files: Vec<String>,
+    /// The stop rule's report (None without `run.until`).
+    pub until: Option<UntilReport>,
 }
 
 /// Writes `summary` to `path` atomically: pretty JSON and a final newline.
@@ -289,6 +345,7 @@ pub fn summarise(i: Inputs<'_>) -> Summary {
         tc_activations: d(c.tc_activations, s.tc_activations),
         errors,
         estimates,
+        until: i.until,
         total: Totals {
             counters: i.end.counters,
             sim_time: i.end.time,

@@ -1,0 +1,223 @@
+//! `run.until`: the paper's scene, shrunk, stops by accuracy before its
+//! maximum length, records why, and an interrupted run continued from its
+//! checkpoint stops at the same event with the same results.
+
+mod common;
+
+use std::os::unix::process::ExitStatusExt;
+use std::path::{Path, PathBuf};
+
+use common::*;
+use serde_json::Value;
+
+fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+}
+
+/// scenes/ihshg.toml at N = 80 (N_w = 20, N_h = 4), Lambda = 250, with a
+/// maximum of 20000 collisions per particle that a loose target never
+/// reaches (about 2000 here: a few seconds in a test build).
+const SETS: [&str; 6] = [
+    "box.width=20",
+    "box.layers=4",
+    "run.relax_collisions_per_particle=100",
+    "run.production_collisions_per_particle=20000",
+    "run.until={ a_max = 0.015, mu = { rel = 0.01, abs = 1e-3 } }",
+    "run.until_min_collisions_per_particle=200",
+];
+
+fn args<'a>(scene: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec![scene, "--out", out];
+    for s in SETS {
+        v.push("--set");
+        v.push(s);
+    }
+    v.extend_from_slice(extra);
+    v
+}
+
+fn until(s: &Value) -> &Value {
+    &s["until"]
+}
+
+#[test]
+fn a_loose_target_stops_by_accuracy_and_resumes_to_the_same_stop() {
+    let dir = scratch("until-accuracy");
+    let scene = scenes_dir().join("ihshg.toml");
+    let scene = scene.to_str().unwrap();
+    let line = ok(&run(&dir, &args(scene, "reference", &["-q"])));
+    assert!(line.contains("(stopped by accuracy)"), "{line}");
+    let s = summary(&dir.join("reference"));
+    let u = until(&s);
+    assert_eq!(u["stopped_by"], "accuracy", "{u}");
+    let cpp = s["collisions_per_particle"].as_f64().unwrap();
+    assert!(
+        (200.0..20000.0).contains(&cpp),
+        "stopped at {cpp} collisions per particle"
+    );
+    for name in ["a_max", "mu"] {
+        let e = &u["estimates"][name];
+        let (value, error, target) = (
+            e["value"].as_f64().unwrap(),
+            e["error"].as_f64().unwrap(),
+            e["target"].as_f64().unwrap(),
+        );
+        assert!(e["met"] == true && e["plateau"] == true, "{name}: {e}");
+        assert!(error > 0.0 && error <= target, "{name}: {e}");
+        // The verdict is on the very estimate the summary reports.
+        let reported = match name {
+            "mu" => (s["mu"].as_f64(), s["errors"]["mu"].as_f64()),
+            _ => (
+                s["estimates"][name]["value"].as_f64(),
+                s["estimates"][name]["error"].as_f64(),
+            ),
+        };
+        assert_eq!(reported, (Some(value), Some(error)), "{name}");
+    }
+    // a_max: relative only; mu: the looser of 1% and 1e-3.
+    let a = &u["estimates"]["a_max"];
+    assert_eq!(
+        a["target"].as_f64().unwrap(),
+        0.015 * a["value"].as_f64().unwrap()
+    );
+    let m = &u["estimates"]["mu"];
+    assert_eq!(
+        m["target"].as_f64().unwrap(),
+        (0.01 * m["value"].as_f64().unwrap()).max(1e-3)
+    );
+
+    // Killed in production, continued: the same stop, the same results.
+    let out = dir.join("killed");
+    let mut child = spawn(
+        &dir,
+        &args(scene, "killed", &["--checkpoint-seconds", "0", "-q"]),
+    );
+    wait_for("a production checkpoint", || {
+        checkpoint_phase(&out).as_deref() == Some("production")
+    });
+    send_signal(&child, "KILL");
+    let status = child.wait().unwrap();
+    assert_eq!(
+        status.signal(),
+        Some(9),
+        "the run ended before the kill: {status:?}"
+    );
+    let line = ok(&run(&dir, &["--resume", "killed", "-q"]));
+    assert!(line.contains("(stopped by accuracy)"), "{line}");
+    assert_same_results(&dir.join("reference"), &out);
+}
+
+#[test]
+fn a_target_out_of_reach_stops_at_the_maximum_length() {
+    let dir = scratch("until-length");
+    let scene = scenes_dir().join("ihshg.toml");
+    let line = ok(&run(
+        &dir,
+        &args(
+            scene.to_str().unwrap(),
+            "short",
+            &[
+                "-q",
+                "--set",
+                "run.production_collisions_per_particle=300",
+                "--set",
+                "run.until={ a_max = 1e-6 }",
+            ],
+        ),
+    ));
+    assert!(line.contains("(stopped by length)"), "{line}");
+    let s = summary(&dir.join("short"));
+    assert_eq!(until(&s)["stopped_by"], "length");
+    assert!((s["collisions_per_particle"].as_f64().unwrap() - 300.0).abs() < 0.05);
+    let a = &until(&s)["estimates"]["a_max"];
+    assert_eq!(a["met"], false, "{a}");
+    assert!(a["error"].as_f64().unwrap() > a["target"].as_f64().unwrap());
+}
+
+#[test]
+fn without_until_the_summary_has_no_until_key() {
+    let dir = scratch("until-absent");
+    let scene = write_scene(&dir, "small.toml", SMALL);
+    ok(&run(
+        &dir,
+        &[scene.to_str().unwrap(), "--out", "plain", "-q"],
+    ));
+    let s = summary(&dir.join("plain"));
+    assert!(s.get("until").is_none(), "{}", s["until"]);
+    let text = std::fs::read_to_string(dir.join("plain/summary.json")).unwrap();
+    // Nor in the scene it records (run.until and its minimum lengths).
+    assert!(!text.contains("\"until"), "{text}");
+}
+
+#[test]
+fn an_unknown_estimate_is_refused_with_its_key() {
+    let dir = scratch("until-bad");
+    let scene = write_scene(&dir, "small.toml", SMALL);
+    let r = run(
+        &dir,
+        &[
+            scene.to_str().unwrap(),
+            "--out",
+            "bad",
+            "--set",
+            "run.until={ f_hfmax = 0.02 }",
+        ],
+    );
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    let e = stderr(&r);
+    assert!(
+        e.contains("(--set run.until={ f_hfmax = 0.02 }): run.until.f_hfmax: not an estimate"),
+        "{e}"
+    );
+    assert!(e.contains("flatness_max"), "{e}");
+    assert!(!dir.join("bad").exists());
+}
+
+#[test]
+fn a_sweep_takes_until_in_its_set_list() {
+    let dir = scratch("until-sweep");
+    let base = scenes_dir().join("sweeps/paper-base.toml");
+    let sweep = |until: &str| {
+        format!(
+            "[sweep]\nscene = {:?}\nparam = \"gravity.g\"\nvalues = [0.004, 0.0015]\n\
+             set = [\"box.width=20\", \"box.layers=3\", {until:?}]\n",
+            base.to_str().unwrap()
+        )
+    };
+    let good = write_scene(&dir, "good.toml", &sweep("run.until={ a_max = 0.05 }"));
+    let r = edisks(&dir)
+        .args([
+            "sweep",
+            good.to_str().unwrap(),
+            "--out",
+            "good",
+            "--dry-run",
+            "-q",
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", stderr(&r));
+    let manifest = std::fs::read_to_string(dir.join("good/manifest.json")).unwrap();
+    assert!(
+        manifest.contains("run.until={ a_max = 0.05 }"),
+        "{manifest}"
+    );
+    let bad = write_scene(&dir, "bad.toml", &sweep("run.until={ a_max = -1 }"));
+    let r = edisks(&dir)
+        .args([
+            "sweep",
+            bad.to_str().unwrap(),
+            "--out",
+            "bad",
+            "--dry-run",
+            "-q",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("run.until.a_max = -1 is out of range"),
+        "{}",
+        stderr(&r)
+    );
+}
