@@ -12,6 +12,8 @@
 //! 3. The engine's numerical knobs (run.rebase_interval, collisions.tc,
 //!    run.cell_size): overlap residual, ledger error, observables, speed.
 //!
+//! Sections from `## 4.` on in the existing file are hand-written and kept.
+//!
 //! Times are CPU seconds of this thread (from /proc/thread-self/schedstat),
 //! which other jobs on the machine disturb much less than wall time.
 
@@ -23,6 +25,9 @@ use edisks::engine::{Checkpoint, Limits, Scene, Simulation, build};
 use edisks::observables::{Estimate, Observables, ObservablesSpec};
 
 const N: f64 = 4000.0;
+
+/// The heading of the first hand-written section of docs/accuracy.md.
+const KEPT: &str = "## 4. ";
 const QUANTITIES: [(&str, &str); 4] = [
     ("a_max", "A_max"),
     ("mu", "mu"),
@@ -379,6 +384,14 @@ fn main() {
         load()
     );
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/accuracy.md");
+    // The hand-written sections after the generated ones (from KEPT on:
+    // run.until and its measurements) survive a regeneration.
+    if let Ok(old) = std::fs::read_to_string(path)
+        && let Some(at) = old.find(KEPT)
+    {
+        md.push('\n');
+        md.push_str(&old[at..]);
+    }
     std::fs::write(path, md).expect("write docs/accuracy.md");
     eprintln!("wrote {path}");
 }
