@@ -2,7 +2,7 @@
 //! choices become type parameters.
 
 use edisks_bath::{InelasticWall, MaxwellWall, Rng, SpecularWall, ThermalWall, rng_from_seed};
-use edisks_geometry::{Field, Gravity, NoField, Vec2};
+use edisks_geometry::{Field, Gravity, NoField};
 
 use crate::boundary::{Boundary, Column, FloorRule, PeriodicBox};
 use crate::cells::Grid;
@@ -69,6 +69,9 @@ fn build_given<O: Observer + Send + 'static>(
         vec![0; res.n],
         &vec![u32::MAX; res.n],
     );
+    // Copied into the disks: freed before the queue is built, which is the
+    // peak of a build (32 bytes per disk less).
+    drop((r, v));
     let info = info_of(scene, &res);
     let parts = Parts {
         res,
@@ -123,22 +126,11 @@ pub fn restore<O: Observer + Send + 'static>(
             "the checkpoint and the scene disagree on the TC model".into(),
         ));
     }
-    let r: Vec<Vec2> = ck.disks.iter().map(|d| Vec2::new(d.r[0], d.r[1])).collect();
-    let v: Vec<Vec2> = ck.disks.iter().map(|d| Vec2::new(d.v[0], d.v[1])).collect();
-    let t: Vec<f64> = ck.disks.iter().map(|d| d.t).collect();
-    let cell: Vec<u32> = ck.disks.iter().map(|d| d.cell).collect();
-    let finite = r
+    let finite = ck
+        .disks
         .iter()
-        .chain(&v)
-        .all(|p| p.x.is_finite() && p.y.is_finite())
-        && t.iter().all(|t| t.is_finite());
-    let disks = Disks::new(
-        &r,
-        &v,
-        &t,
-        ck.disks.iter().map(|d| d.image).collect(),
-        &cell,
-    );
+        .all(|d| d.r.iter().chain(&d.v).chain([&d.t]).all(|x| x.is_finite()));
+    let disks = Disks::from_states(&ck.disks);
     if !finite {
         return Err(EngineError::State(
             "the checkpoint holds non-finite values".into(),
@@ -151,7 +143,12 @@ pub fn restore<O: Observer + Send + 'static>(
         observer,
         info,
         scene: scene.clone(),
-        resume: Some(ck.clone()),
+        // What the rest of the build reads of the checkpoint: not its
+        // disks (a copy of them was 56 bytes per disk at the peak).
+        resume: Some(Checkpoint {
+            last_collision: ck.last_collision.clone(),
+            ..ck.head()
+        }),
     };
     dispatch(parts)
 }

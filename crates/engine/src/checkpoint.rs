@@ -78,3 +78,50 @@ pub struct Checkpoint {
     /// Absolute time at the start of the current collapse-detection window.
     pub collapse_window_time: f64,
 }
+
+impl Checkpoint {
+    /// This checkpoint without its per-disk arrays (`disks` empty,
+    /// `last_collision` none): the small part, to store or pass apart from
+    /// them without copying them.
+    pub fn head(&self) -> Checkpoint {
+        // Every field by name: a new one must be placed here by choice.
+        let Checkpoint {
+            format,
+            n,
+            width,
+            height,
+            g,
+            periodic_y,
+            restitution,
+            time_origin,
+            local_time,
+            next_rebase,
+            disks: _,
+            last_collision: _,
+            rng,
+            counters,
+            ledger,
+            sampling,
+            collapse_window_time,
+        } = *self;
+        Checkpoint {
+            format,
+            n,
+            width,
+            height,
+            g,
+            periodic_y,
+            restitution,
+            time_origin,
+            local_time,
+            next_rebase,
+            disks: Vec::new(),
+            last_collision: None,
+            rng,
+            counters,
+            ledger,
+            sampling,
+            collapse_window_time,
+        }
+    }
+}

@@ -61,6 +61,25 @@ pub(crate) struct Disks {
 }
 
 impl Disks {
+    /// The disks of a checkpoint, unlinked (their cells as stored).
+    pub fn from_states(states: &[crate::DiskState]) -> Self {
+        Disks {
+            d: states
+                .iter()
+                .map(|s| Disk {
+                    r: Vec2::new(s.r[0], s.r[1]),
+                    v: Vec2::new(s.v[0], s.v[1]),
+                    t: s.t,
+                    next: NONE,
+                    cell: s.cell,
+                    best: BestPair::NONE,
+                })
+                .collect(),
+            image: states.iter().map(|s| s.image).collect(),
+            prev: vec![NONE; states.len()],
+        }
+    }
+
     pub fn new(r: &[Vec2], v: &[Vec2], t: &[f64], image: Vec<i64>, cell: &[u32]) -> Self {
         let n = r.len();
         Disks {
