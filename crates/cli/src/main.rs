@@ -1,7 +1,7 @@
 //! The edisks command-line program.
 //!
 //! `edisks run SCENE` runs a scene file into an output folder (summary.json,
-//! CSV tables, final.xyz, state.json, checkpoint.json); `edisks run --resume
+//! CSV tables, final.xyz, state.json, checkpoint.bin); `edisks run --resume
 //! DIR` continues an interrupted run bit for bit. Exit status: 0 done, 1 the
 //! run failed, 2 bad input, 130 interrupted by SIGINT (checkpoint written).
 //! `edisks sweep` runs one scene over a list of parameter values (each point
@@ -76,11 +76,12 @@ struct RunArgs {
     /// errors.
     #[arg(long, short)]
     quiet: bool,
-    /// Write DIR/checkpoint.json every S wall-clock seconds (overrides
+    /// Write DIR/checkpoint.bin every S wall-clock seconds (overrides
     /// run.checkpoint_seconds; 0 = after every chunk of events).
     #[arg(long, value_name = "S")]
     checkpoint_seconds: Option<f64>,
-    /// Continue the interrupted run in DIR from DIR/checkpoint.json.
+    /// Continue the interrupted run in DIR from DIR/checkpoint.bin (or an
+    /// earlier version's DIR/checkpoint.json).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "sets"])]
     resume: Option<PathBuf>,
     /// Start afresh even if the output folder holds an unfinished run.

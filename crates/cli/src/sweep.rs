@@ -26,7 +26,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow};
 
-use edisks_run::outdir::CHECKPOINT;
+use edisks_run::outdir;
 use edisks_run::{self as scene_file, input};
 use edisks_study::manifest::{self, Entry, Manifest, Status};
 use edisks_study::sweep_plan;
@@ -240,7 +240,7 @@ impl Shared {
         }
         // The child decides (skip, resume or start) by the rule of
         // commands.txt's lines; this is only for the note.
-        let resume = folder.join(CHECKPOINT).is_file();
+        let resume = outdir::checkpoint_in(&folder).is_some();
         let args = manifest::run_args(&m, &self.dir, &e);
         let log = OpenOptions::new()
             .create(true)
@@ -269,7 +269,7 @@ impl Shared {
         let complete = manifest::read_summary(&folder).is_some_and(|s| s["complete"] == true);
         let status = match code {
             Some(0) if complete => Status::Done,
-            _ if folder.join(CHECKPOINT).is_file() && !matches!(code, Some(1) | Some(2)) => {
+            _ if outdir::checkpoint_in(&folder).is_some() && !matches!(code, Some(1) | Some(2)) => {
                 Status::Interrupted
             }
             _ => Status::Failed,

@@ -299,27 +299,40 @@ fn a_corrupt_or_truncated_checkpoint_is_refused() {
     let dir = scratch("corrupt");
     let scene = write_scene(&dir, "x.toml", SMALL);
     ok(&run(&dir, &[scene.to_str().unwrap(), "--out", "out", "-q"]));
-    let ck = dir.join("out/checkpoint.json");
-    let good = std::fs::read_to_string(&ck).unwrap();
-    // Flip one digit inside the payload.
-    let at = good.find("\"local_time\":").unwrap() + "\"local_time\":".len();
-    let mut bytes = good.clone().into_bytes();
-    let digit = bytes[at..].iter().position(u8::is_ascii_digit).unwrap() + at;
-    bytes[digit] = if bytes[digit] == b'1' { b'2' } else { b'1' };
+    let ck = dir.join("out/checkpoint.bin");
+    let good = std::fs::read(&ck).unwrap();
+    // Flip one bit in the middle (the disk records).
+    let mut bytes = good.clone();
+    bytes[good.len() / 2] ^= 0x10;
     std::fs::write(&ck, &bytes).unwrap();
     let out = run(&dir, &["--resume", "out"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("checksum mismatch"),
-        "{}",
-        stderr(&out)
-    );
+    let e = stderr(&out);
+    assert!(e.contains("checksum mismatch"), "{e}");
+    assert!(e.contains("out/checkpoint.bin"), "{e}");
     // Truncated, as by a full disk.
-    std::fs::write(&ck, &good.as_bytes()[..good.len() / 2]).unwrap();
+    std::fs::write(&ck, &good[..good.len() / 2]).unwrap();
     let out = run(&dir, &["--resume", "out"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("corrupt or truncated"),
+        "{}",
+        stderr(&out)
+    );
+    // An earlier version's JSON checkpoint with one digit changed.
+    std::fs::write(&ck, &good).unwrap();
+    make_legacy_checkpoint(&dir.join("out"));
+    let json = dir.join("out/checkpoint.json");
+    let text = std::fs::read_to_string(&json).unwrap();
+    let at = text.find("\"local_time\":").unwrap() + "\"local_time\":".len();
+    let mut bytes = text.into_bytes();
+    let digit = bytes[at..].iter().position(u8::is_ascii_digit).unwrap() + at;
+    bytes[digit] = if bytes[digit] == b'1' { b'2' } else { b'1' };
+    std::fs::write(&json, &bytes).unwrap();
+    let out = run(&dir, &["--resume", "out"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("checksum mismatch"),
         "{}",
         stderr(&out)
     );

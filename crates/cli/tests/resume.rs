@@ -111,14 +111,14 @@ fn resume_after_sigkill_in_production_is_bit_identical() {
     );
     assert!(!out.join("summary.json").exists());
     // Resume twice over (interrupting the continuation too).
-    let before = std::fs::read(out.join("checkpoint.json")).unwrap();
+    let before = std::fs::read(out.join("checkpoint.bin")).unwrap();
     let child = spawn(
         &dir,
         &["--resume", "killed", "--checkpoint-seconds", "0", "-q"],
     );
     // A new checkpoint shows the continuation is running (and handling signals).
     wait_for("a checkpoint of the continuation", || {
-        std::fs::read(out.join("checkpoint.json")).is_ok_and(|b| b != before)
+        std::fs::read(out.join("checkpoint.bin")).is_ok_and(|b| b != before)
     });
     send_signal(&child, "INT");
     let r = child.wait_with_output().unwrap();
@@ -214,4 +214,35 @@ fn a_write_past_the_file_size_limit_stops_cleanly_and_resumes() {
     );
     ok(&run(&dir, &["--resume", "limited", "-q"]));
     assert_same_results(&dir.join("reference"), &dir.join("limited"));
+}
+
+/// A run interrupted by an earlier version left DIR/checkpoint.json (the
+/// JSON envelope): it resumes, bit for bit, and its checkpoint is then
+/// checkpoint.bin alone.
+#[test]
+fn an_old_json_checkpoint_resumes_bit_identically() {
+    let dir = scratch("legacy");
+    let scene = write_scene(&dir, "long.toml", &long_scene());
+    reference(&dir, &scene);
+    let out = dir.join("old");
+    let child = spawn(
+        &dir,
+        &[
+            scene.to_str().unwrap(),
+            "--out",
+            "old",
+            "--checkpoint-seconds",
+            "0",
+            "-q",
+        ],
+    );
+    wait_for("the first checkpoint", || checkpoint_phase(&out).is_some());
+    send_signal(&child, "INT");
+    let r = child.wait_with_output().unwrap();
+    assert_eq!(r.status.code(), Some(130), "{}", stderr(&r));
+    make_legacy_checkpoint(&out);
+    ok(&run(&dir, &["--resume", "old", "-q"]));
+    assert!(!out.join("checkpoint.json").exists());
+    assert!(out.join("checkpoint.bin").is_file());
+    assert_same_results(&dir.join("reference"), &out);
 }

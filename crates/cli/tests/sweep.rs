@@ -378,7 +378,12 @@ fn a_packed_sweep_reports_what_the_sweep_reports() {
     let point = dir.join("out-b/points/000-g0.04-r0");
     assert!(point.join("summary.json").is_file());
     assert!(point.join("surface_pattern.csv.gz").is_file());
-    for never in ["checkpoint.json", "state.json", "final.xyz"] {
+    for never in [
+        "checkpoint.bin",
+        "checkpoint.json",
+        "state.json",
+        "final.xyz",
+    ] {
         assert!(!point.join(never).exists(), "{never} packed");
     }
     for d in ["out-a", "out-b"] {
@@ -507,7 +512,7 @@ fn commands_requeued_under_xargs_after_a_kill_give_the_uninterrupted_sweep() {
         let done = done_points(&q);
         let running = manifest(&q)["points"].as_array().unwrap().iter().any(|p| {
             let d = p["dir"].as_str().unwrap();
-            !done.iter().any(|x| x == d) && q.join(d).join("checkpoint.json").is_file()
+            !done.iter().any(|x| x == d) && q.join(d).join("checkpoint.bin").is_file()
         });
         !done.is_empty() && running
     });

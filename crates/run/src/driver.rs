@@ -18,8 +18,8 @@ use crate::configuration::read_xyz_frame;
 use crate::error::{Result, RunError, input, input_at};
 use crate::locate::Source;
 use crate::monitor::{Monitor, Status, StopRequest};
-use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, STATE, SUMMARY, Staging};
-use crate::run_file::{self, Mark, Phase, RunState};
+use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, LEGACY_CHECKPOINT, STATE, SUMMARY, Staging};
+use crate::run_file::{self, Mark, Phase, RunStateRef};
 use crate::scene_file::{self, LoadedScene, SceneFile};
 use crate::summary::{self, Inputs, Summary};
 use crate::trajectory::Trajectory;
@@ -131,8 +131,7 @@ pub fn run_idempotent(
         // Another scene's finished run: its results are replaced.
         return run_new(loaded, dir, opts, monitor);
     }
-    let checkpoint = dir.join(CHECKPOINT);
-    if checkpoint.is_file() {
+    if let Some(checkpoint) = outdir::checkpoint_in(dir) {
         let state = run_file::read_run(&checkpoint)?;
         if state.scene != loaded.file {
             return Err(input(format!(
@@ -208,13 +207,12 @@ fn read_start(loaded: &LoadedScene) -> Result<Start> {
 /// Continues the run in `dir` from its checkpoint.
 pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<Outcome> {
     check_interval(opts.checkpoint_seconds)?;
-    let path = dir.join(CHECKPOINT);
-    if !path.is_file() {
+    let Some(path) = outdir::checkpoint_in(dir) else {
         return Err(input(format!(
-            "{}: no {CHECKPOINT} here: nothing to resume",
+            "{}: no {CHECKPOINT} (or {LEGACY_CHECKPOINT}) here: nothing to resume",
             dir.display()
         )));
-    }
+    };
     let state = run_file::read_run(&path)?;
     let label = format!("{} (scene {})", path.display(), state.scene_path);
     let source = Source {
@@ -487,36 +485,33 @@ impl Driver<'_> {
         self.wall_before + self.session_start.elapsed().as_secs_f64()
     }
 
-    fn run_state(&self) -> RunState {
-        RunState {
-            program_version: env!("CARGO_PKG_VERSION").to_string(),
-            scene_path: self.scene_path.clone(),
-            overrides: self.overrides.clone(),
-            scene: self.scene.clone(),
+    /// Writes DIR/checkpoint.bin; Ok(false) if the state cannot be stored.
+    fn write_checkpoint(&mut self) -> Result<bool> {
+        let trajectory = match &mut self.trajectory {
+            Some(t) => Some(t.sync()?),
+            None => None,
+        };
+        // The disks go to the file's binary part straight from this copy;
+        // the rest (observables by reference) to its JSON header.
+        let mut engine = self.sim.checkpoint();
+        let disks = std::mem::take(&mut engine.disks);
+        let last_collision = engine.last_collision.take();
+        let state = RunStateRef {
+            program_version: env!("CARGO_PKG_VERSION"),
+            scene_path: &self.scene_path,
+            overrides: &self.overrides,
+            scene: &self.scene,
             phase: self.phase,
             production_start: self.production_start,
             wall_seconds: self.wall_seconds(),
             production_wall_seconds: self.production_wall,
             checkpoint_seconds: self.checkpoint_seconds,
-            engine: self.sim.checkpoint(),
-            observables: self.sim.observer().clone(),
-            trajectory: None,
-        }
-    }
-
-    /// Writes DIR/checkpoint.json; Ok(false) if the state cannot be stored.
-    fn write_checkpoint(&mut self) -> Result<bool> {
-        let mut state = self.run_state();
-        if let Some(t) = &mut self.trajectory {
-            state.trajectory = Some(t.sync()?);
-        }
-        match run_file::encode_run(&state) {
-            Ok(bytes) => {
-                let path = self.dir.join(CHECKPOINT);
-                run_file::write(&path, &bytes)?;
-                self.monitor.checkpoint_written(&path);
-                Ok(true)
-            }
+            engine: &engine,
+            observables: self.sim.observer(),
+            trajectory,
+        };
+        let header = match run_file::encode_run_header(&state) {
+            Ok(header) => header,
             Err(e) => {
                 if !self.warned {
                     self.warned = true;
@@ -524,9 +519,19 @@ impl Driver<'_> {
                         "warning: no checkpoint written, the run cannot be resumed: {e:#}"
                     ));
                 }
-                Ok(false)
+                return Ok(false);
             }
+        };
+        let path = self.dir.join(CHECKPOINT);
+        run_file::write_run(&path, &header, &disks, last_collision.as_deref())?;
+        // An earlier version's checkpoint is now stale: only one may remain.
+        let legacy = self.dir.join(LEGACY_CHECKPOINT);
+        if legacy.is_file() {
+            std::fs::remove_file(&legacy)
+                .map_err(|e| RunError::io(format!("removing {}", legacy.display()), e))?;
         }
+        self.monitor.checkpoint_written(&path);
+        Ok(true)
     }
 
     fn summary(&self, complete: bool, files: Vec<String>) -> Summary {
@@ -579,20 +584,29 @@ impl Driver<'_> {
         let mut staging = Staging::new(&self.dir);
         for table in self.sim.observer().tables() {
             let name = crate::csv::file_name(&table.name);
-            if [SUMMARY, STATE, FINAL_XYZ, CHECKPOINT].contains(&name.as_str()) {
+            if [SUMMARY, STATE, FINAL_XYZ, CHECKPOINT, LEGACY_CHECKPOINT].contains(&name.as_str()) {
                 continue;
             }
             staging.write(&name, crate::csv::to_csv(&table).as_bytes())?;
         }
+        // Streamed, as the state below: at large N these are the largest
+        // files, and building them as strings cost more than the engine.
         let (positions, velocities, _) = self.sim.snapshot();
-        let xyz = crate::xyz::frame(&self.info, self.sim.time(), &positions, &velocities);
-        staging.write(FINAL_XYZ, xyz.as_bytes())?;
-        match run_file::encode_state(&self.sim.checkpoint()) {
-            Ok(bytes) => staging.write(STATE, &bytes)?,
+        let (info, time) = (self.info, self.sim.time());
+        staging.write_with(FINAL_XYZ, |f| {
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+            crate::xyz::write_frame(&mut w, &info, time, &positions, &velocities)?;
+            std::io::Write::flush(&mut w)
+        })?;
+        drop((positions, velocities));
+        let state = self.sim.checkpoint();
+        match run_file::check_state(&state) {
+            Ok(()) => staging.write_with(STATE, |f| run_file::write_state(f, &state))?,
             Err(e) => self
                 .monitor
                 .note(&format!("warning: {STATE} not written: {e:#}")),
         }
+        drop(state);
         let saved = self.write_checkpoint()?;
         let mut files: Vec<String> = staging.names().to_vec();
         files.extend(self.trajectory_file());

@@ -8,21 +8,102 @@
 //! prints the same, so any change in the file changes the checksum.
 
 use std::fs::File;
-use std::io::Write;
+use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::Path;
 
-use serde::Serialize;
 use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::checksum::fnv1a64;
+use crate::checksum::{Fnv1a64, fnv1a64};
 use crate::error::{Result, RunError, input};
 
 /// Version of the envelope and of the payloads the cli defines.
 pub const VERSION: u32 = 1;
 
 fn checksum_of(canonical: &str) -> String {
-    format!("fnv1a64:{:016x}", fnv1a64(canonical.as_bytes()))
+    checksum_text(fnv1a64(canonical.as_bytes()))
+}
+
+fn checksum_text(sum: u64) -> String {
+    format!("fnv1a64:{sum:016x}")
+}
+
+/// A writer that checksums what passes through it.
+struct Hashing<W> {
+    inner: W,
+    hash: Fnv1a64,
+}
+
+impl<W: Write> Write for Hashing<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.hash.update(&buf[..n]);
+        Ok(n)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+/// Streams the envelope of a payload into `file`, byte for byte what
+/// [`encode`] gives, without holding it: `payload` must write the canonical
+/// JSON (compact, keys sorted), which is checksummed on its way; the
+/// checksum, of fixed width, is then patched into the head.
+pub fn write_streamed(
+    file: &mut File,
+    format: &str,
+    payload: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    let placeholder = checksum_text(0);
+    let head = serde_json::json!({ "format": format, "version": VERSION, "checksum": placeholder });
+    let head = serde_json::to_string(&head)?;
+    let at = head.find(&placeholder).unwrap_or_default() + "fnv1a64:".len();
+    let mut w = BufWriter::with_capacity(1 << 20, &mut *file);
+    w.write_all(&head.as_bytes()[..head.len() - 1])?;
+    w.write_all(b",\"payload\":")?;
+    let mut hashing = Hashing {
+        inner: &mut w,
+        hash: Fnv1a64::new(),
+    };
+    payload(&mut hashing)?;
+    let sum = hashing.hash.finish();
+    w.write_all(b"}\n")?;
+    w.flush()?;
+    drop(w);
+    file.seek(SeekFrom::Start(at as u64))?;
+    file.write_all(format!("{sum:016x}").as_bytes())?;
+    file.seek(SeekFrom::End(0))?;
+    Ok(())
+}
+
+/// The fast way to read a large envelope: parses `bytes` straight into `T`
+/// (no `Value` tree, which costs ~10 times the file) and checks the
+/// checksum over `T`'s canonical JSON as `canonical` writes it. `None` when
+/// that does not verify (a corrupt file, or one whose payload is not in
+/// this program's canonical form): [`decode`] then says why, or reads it.
+pub fn decode_streamed<T: DeserializeOwned>(
+    bytes: &[u8],
+    format: &str,
+    canonical: impl FnOnce(&T, &mut dyn Write) -> io::Result<()>,
+) -> Option<T> {
+    #[derive(Deserialize)]
+    struct Doc<T> {
+        format: String,
+        version: u64,
+        checksum: String,
+        payload: T,
+    }
+    let doc: Doc<T> = serde_json::from_slice(bytes).ok()?;
+    if doc.format != format || doc.version != u64::from(VERSION) {
+        return None;
+    }
+    let mut sink = Hashing {
+        inner: io::sink(),
+        hash: Fnv1a64::new(),
+    };
+    canonical(&doc.payload, &mut sink).ok()?;
+    (checksum_text(sink.hash.finish()) == doc.checksum).then_some(doc.payload)
 }
 
 /// The file's bytes for `payload` under the tag `format`. Also checks that
@@ -110,10 +191,24 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8], label: &str, format: &str) -> R
 /// Writes `bytes` to `path` so that `path` is always either the old file or
 /// the complete new one: `path.tmp`, flush, fsync, rename, fsync the folder.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(path, |f| f.write_all(bytes))
+}
+
+/// [`write_atomic`] of what `body` streams into the new file (buffering is
+/// `body`'s to choose), so that a large file is never held in memory. A
+/// failed `body` leaves the old file and removes the partial new one.
+pub fn write_atomic_with(
+    path: &Path,
+    body: impl FnOnce(&mut File) -> std::io::Result<()>,
+) -> Result<()> {
     let tmp = tmp_path(path);
     let write = || -> std::io::Result<()> {
         let mut f = File::create(&tmp)?;
-        f.write_all(bytes)?;
+        if let Err(e) = body(&mut f) {
+            drop(f);
+            std::fs::remove_file(&tmp).ok();
+            return Err(e);
+        }
         f.flush()?;
         f.sync_all()?;
         drop(f);

@@ -4,15 +4,18 @@
 //! type), its loading with `--set` overrides and `file:line` locating of
 //! every error, all validation of a run's input, the relaxation/production
 //! driver with progress, stop and checkpoint callbacks ([`Monitor`]), and
-//! the output files: summary.json, CSV tables, final.xyz, state.json and
-//! checkpoint.json in a checksummed envelope.
+//! the output files: summary.json, CSV tables, final.xyz, state.json (a
+//! checksummed JSON envelope) and checkpoint.bin (a checksummed binary
+//! file; the checkpoint.json of earlier versions is still read).
 //!
 //! Guarantees: a scene is resolved and validated once, in [`load`] (or
 //! [`validate`] for one already typed), and a library user gets exactly the
 //! cli's checks; bad input is an [`InputError`] naming its key as data;
 //! every decision that shapes a trajectory is made at an exact event count
 //! or time, so a run continued from a checkpoint is bit for bit the run
-//! that was never stopped; files are written atomically.
+//! that was never stopped; files are written atomically, and the large ones
+//! (checkpoint, state, final.xyz) streamed, so that writing them costs no
+//! memory in proportion to N beyond one copy of the disks.
 //!
 //! Never: parses command lines, installs signal handlers, prints (notes go
 //! to the [`Monitor`]), or plans sweeps (edisks-study does).
@@ -28,6 +31,7 @@
 //! ```
 
 mod checksum;
+pub mod ckfile;
 pub mod configuration;
 pub mod csv;
 mod driver;

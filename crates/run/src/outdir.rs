@@ -2,21 +2,34 @@
 //! earlier run's results, and written so that results appear only when
 //! complete (temporary names, renamed at the end).
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::envelope::{tmp_path, write_atomic};
+use crate::envelope::{tmp_path, write_atomic_with};
 use crate::error::{Result, RunError, input};
 use crate::scene_file::SceneFile;
 use crate::trajectory::{TRAJECTORY_LAMMPS, TRAJECTORY_XYZ};
 
-/// The checkpoint of a run.
-pub const CHECKPOINT: &str = "checkpoint.json";
+/// The checkpoint of a run (binary: see [`crate::ckfile`]).
+pub const CHECKPOINT: &str = "checkpoint.bin";
+/// The checkpoint of a run as earlier versions wrote it (JSON): still read,
+/// and removed once a checkpoint.bin replaces it.
+pub const LEGACY_CHECKPOINT: &str = "checkpoint.json";
 /// The headline numbers (written last: its presence marks the end).
 pub const SUMMARY: &str = "summary.json";
 /// The final engine state.
 pub const STATE: &str = "state.json";
 /// The final snapshot.
 pub const FINAL_XYZ: &str = "final.xyz";
+
+/// The run checkpoint in `dir`, if there is one: checkpoint.bin, else an
+/// earlier version's checkpoint.json.
+pub fn checkpoint_in(dir: &Path) -> Option<PathBuf> {
+    [CHECKPOINT, LEGACY_CHECKPOINT]
+        .iter()
+        .map(|name| dir.join(name))
+        .find(|p| p.is_file())
+}
 
 /// Creates `dir` if needed and proves it is writable by writing a probe file.
 pub fn ensure_writable(dir: &Path) -> Result<()> {
@@ -44,7 +57,7 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
         .and_then(|s| s.get("complete"))
         .and_then(serde_json::Value::as_bool)
         == Some(true);
-    if dir.join(CHECKPOINT).exists() && !complete && !force {
+    if checkpoint_in(dir).is_some() && !complete && !force {
         return Err(input(format!(
             "{}: holds an unfinished run; continue it with `edisks run --resume {}`, \
              or pass --force to start afresh (its checkpoint is then lost)",
@@ -54,6 +67,7 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
     }
     let mut names: Vec<String> = [
         CHECKPOINT,
+        LEGACY_CHECKPOINT,
         SUMMARY,
         STATE,
         FINAL_XYZ,
@@ -151,9 +165,18 @@ impl Staging {
 
     /// Writes `name.tmp` (durably).
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        self.write_with(name, |f| f.write_all(bytes))
+    }
+
+    /// Writes `name.tmp` (durably) as `body` streams it.
+    pub fn write_with(
+        &mut self,
+        name: &str,
+        body: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+    ) -> Result<()> {
         let path = self.dir.join(name);
         let tmp = tmp_path(&path);
-        write_atomic(&tmp, bytes)?;
+        write_atomic_with(&tmp, body)?;
         self.staged.push(name.to_string());
         Ok(())
     }

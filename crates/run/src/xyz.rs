@@ -1,6 +1,6 @@
 //! Extended XYZ snapshots (OVITO, ASE and friends read them).
 
-use std::fmt::Write;
+use std::io::Write;
 
 use edisks_engine::SystemInfo;
 use edisks_geometry::Vec2;
@@ -10,31 +10,44 @@ use edisks_geometry::Vec2;
 /// of mass); ids count from 1, in the engine's order. The cell is L_x by
 /// L_y (see [`cell_height`]); z is 0 and the cell's third axis is 1.
 pub fn frame(info: &SystemInfo, time: f64, positions: &[Vec2], velocities: &[Vec2]) -> String {
+    let mut s = Vec::with_capacity(64 * (positions.len() + 2));
+    // Writing into a Vec cannot fail, and every piece is UTF-8.
+    let _ = write_frame(&mut s, info, time, positions, velocities);
+    String::from_utf8(s).unwrap_or_default()
+}
+
+/// [`frame`] streamed into `w` (buffer it), for a frame too large to hold.
+pub fn write_frame(
+    w: &mut impl Write,
+    info: &SystemInfo,
+    time: f64,
+    positions: &[Vec2],
+    velocities: &[Vec2],
+) -> std::io::Result<()> {
     let ly = cell_height(info, positions);
-    let mut s = String::with_capacity(64 * (positions.len() + 2));
-    let _ = writeln!(s, "{}", positions.len());
-    let _ = writeln!(
-        s,
+    writeln!(w, "{}", positions.len())?;
+    writeln!(
+        w,
         "Lattice=\"{} 0 0 0 {} 0 0 0 1\" Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1 \
          Time={} pbc=\"T {} F\"",
         info.width,
         ly,
         time,
         if info.periodic_y { "T" } else { "F" }
-    );
+    )?;
     let radius = 0.5 * info.diameter;
     for (i, (p, v)) in positions.iter().zip(velocities).enumerate() {
-        let _ = writeln!(
-            s,
+        writeln!(
+            w,
             "X {} {} {} 0 {} {} 0 {radius}",
             i + 1,
             p.x,
             p.y,
             v.x,
             v.y
-        );
+        )?;
     }
-    s
+    Ok(())
 }
 
 /// The cell's height: the periodic height, a lid's centre height plus a

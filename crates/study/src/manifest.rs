@@ -219,9 +219,7 @@ pub fn refresh(e: &mut Entry, dir: &Path) {
             e.status = Status::Done;
             e.wall_seconds = s["wall_seconds"].as_f64();
         }
-        _ if folder.join(edisks_run::outdir::CHECKPOINT).is_file() => {
-            e.status = Status::Interrupted
-        }
+        _ if edisks_run::outdir::checkpoint_in(&folder).is_some() => e.status = Status::Interrupted,
         _ if e.status == Status::Failed || e.exit_code.is_some_and(|c| c == 1 || c == 2) => {
             e.status = Status::Failed;
         }

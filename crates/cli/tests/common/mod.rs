@@ -117,11 +117,20 @@ pub fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
     }
 }
 
-/// The phase recorded in DIR/checkpoint.json, if it is readable now.
+/// The phase recorded in DIR/checkpoint.bin, if it is readable now.
 pub fn checkpoint_phase(dir: &Path) -> Option<String> {
-    let bytes = std::fs::read(dir.join("checkpoint.json")).ok()?;
-    let v: Value = serde_json::from_slice(&bytes).ok()?;
-    v["payload"]["phase"].as_str().map(str::to_string)
+    let state = edisks_run::run_file::read_run(&dir.join("checkpoint.bin")).ok()?;
+    Some(state.phase.name().to_string())
+}
+
+/// Replaces DIR/checkpoint.bin by the DIR/checkpoint.json an earlier
+/// version would have written for the same state.
+pub fn make_legacy_checkpoint(dir: &Path) {
+    let bin = dir.join("checkpoint.bin");
+    let state = edisks_run::run_file::read_run(&bin).unwrap();
+    let json = edisks_run::envelope::encode(edisks_run::run_file::RUN_FORMAT, &state).unwrap();
+    std::fs::write(dir.join("checkpoint.json"), json).unwrap();
+    std::fs::remove_file(bin).unwrap();
 }
 
 /// summary.json parsed.
@@ -157,7 +166,7 @@ pub fn assert_same_results(a: &Path, b: &Path) {
     };
     assert_eq!(names(a), names(b), "the two runs wrote different files");
     for name in names(a) {
-        if name == "summary.json" || name == "checkpoint.json" {
+        if ["summary.json", "checkpoint.bin", "checkpoint.json"].contains(&name.as_str()) {
             continue;
         }
         let (x, y) = (
