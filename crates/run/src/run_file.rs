@@ -471,6 +471,7 @@ mod tests {
             checkpoint_seconds: Some(300.0),
             engine: &engine,
             observables: sim.observer(),
+            stopped_by: Some(StoppedBy::Accuracy),
             trajectory: Some(TrajectoryMark {
                 frames: 3,
                 bytes: 99,
@@ -498,6 +499,7 @@ mod tests {
             );
             assert_eq!(back.program_version, "9.9.9");
             assert_eq!(back.trajectory.map(|t| t.frames), Some(3));
+            assert_eq!(back.stopped_by, Some(StoppedBy::Accuracy));
         }
     }
 
@@ -519,6 +521,7 @@ mod tests {
             checkpoint_seconds: back.checkpoint_seconds,
             engine: &engine,
             observables: &back.observables,
+            stopped_by: back.stopped_by,
             trajectory: back.trajectory,
         })
         .unwrap();
