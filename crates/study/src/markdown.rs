@@ -186,16 +186,24 @@ fn study(out: &mut String, x: &Inputs) {
         m.seed_rule
     );
     let paper_len = paper::RUN_LENGTH.value;
+    let ratio = paper_len / prod;
+    let compared = if (ratio - 1.0).abs() < 0.005 {
+        "ours are the paper's length, so our statistical errors should match the paper's (for the same correlation times)".to_string()
+    } else {
+        format!(
+            "ours are {:.1} % of that, {:.1} times {}, so our statistical errors are about √{ratio:.2} = {:.2} times the paper's (for the same correlation times)",
+            100.0 / ratio,
+            ratio.max(1.0 / ratio),
+            if ratio > 1.0 { "shorter" } else { "longer" },
+            ratio.sqrt()
+        )
+    };
     let _ = writeln!(
         out,
-        "- Run length: relaxation {relax:.0} collisions per particle (nothing measured), then production {:.0} collisions per particle (measured: {:.0} to {:.0}). The paper ran {paper_len:.0} per particle after relaxation: ours are {:.1} % of that, {:.1} times shorter, so our statistical errors are about √{:.1} = {:.1} times the paper's (for the same correlation times).",
+        "- Run length: relaxation {relax:.0} collisions per particle (nothing measured), then production {:.0} collisions per particle (measured: {:.0} to {:.0}). The paper ran {paper_len:.0} per particle after relaxation: {compared}.",
         prod,
         mn(&cpp),
         mx(&cpp),
-        100.0 * prod / paper_len,
-        paper_len / prod,
-        paper_len / prod,
-        (paper_len / prod).sqrt()
     );
     let _ = writeln!(
         out,
@@ -1217,6 +1225,11 @@ fn c_rule_at_size(sz: &SweepData, main: &SweepData, main_ph: &Phases) -> String 
     )
 }
 
+/// |a - b| in units of their combined error.
+fn apart(a: Merged, b: Merged) -> f64 {
+    (a.mean - b.mean).abs() / a.error.hypot(b.error)
+}
+
 /// One size sweep of Figs. 16 and 17 against the main sweep.
 fn one_size(o: &mut String, x: &Inputs, sz: &SweepData) {
     let (data, lfp) = (x.data, lambda::LFP);
@@ -1242,13 +1255,17 @@ fn one_size(o: &mut String, x: &Inputs, sz: &SweepData) {
     };
     let _ = writeln!(
         o,
-        "Size study N_w = {w:.0}: N = {}, {} values, relaxation {relax:.0} and production {prod:.0} collisions per particle (the paper: 30,000 at N_w = 400, 10,000 at N_w = 1000). f(H_fmax) at {lfp}: {} {against}; N_w = {w0:.0}: {}. A_max at {lfp}: {} (N_w = {w:.0}), {} (N_w = {w0:.0}); the paper finds A_max and μ independent of N_w. Holes per sample (mean) and longest hole lifetime at N_w = {w:.0}: {}.\n",
+        "Size study N_w = {w:.0}: N = {}, {} values, relaxation {relax:.0} and production {prod:.0} collisions per particle (the paper: 30,000 at N_w = 400, 10,000 at N_w = 1000). f(H_fmax) at {lfp}: {} {against}; N_w = {w0:.0}: {}. A_max at {lfp}: {} (N_w = {w:.0}), {} (N_w = {w0:.0}), {:.1} σ apart; μ {} and {}, {:.1} σ apart; the paper finds A_max and μ independent of N_w. Holes per sample (mean) and longest hole lifetime at N_w = {w:.0}: {}.\n",
         sz.manifest.n,
         sz.groups.len(),
         pm(f4),
         pm(at(data, lfp, Key::FlatnessMax)),
         pm(at(sz, lfp, Key::AMax)),
         pm(at(data, lfp, Key::AMax)),
+        apart(at(sz, lfp, Key::AMax), at(data, lfp, Key::AMax)),
+        pm(at(sz, lfp, Key::Mu)),
+        pm(at(data, lfp, Key::Mu)),
+        apart(at(sz, lfp, Key::Mu), at(data, lfp, Key::Mu)),
         sz.groups
             .iter()
             .map(|g| format!(
