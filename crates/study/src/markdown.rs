@@ -281,9 +281,17 @@ fn phase_section(out: &mut String, x: &Inputs) {
     let cmp = |t: Option<phases::Transition>, p: f64| {
         t.map_or(String::new(), |t| {
             let z = (t.estimate - p) / t.error;
+            // The paper names the last grid point of the lower phase
+            // ("CP in Λ ≤ 188.7", "GTP (Λ > 357.1)"): a bracket that
+            // starts there is the paper's own bracket.
+            let same_bracket = (t.below - p).abs() < 0.05;
             format!(
                 "; paper {p}: {}",
-                if z.abs() <= 1.0 {
+                if same_bracket {
+                    format!(
+                        "**agrees**: the paper's last point of the lower phase is Λ = {p}, and so is ours (the paper gives no estimate inside the interval to the next point; ours is {z:+.1} uncertainties from {p})"
+                    )
+                } else if z.abs() <= 1.0 {
                     "**agrees** (within our uncertainty)".to_string()
                 } else {
                     format!("**disagrees** ({z:+.1} uncertainties)")
