@@ -19,12 +19,20 @@ pub struct SweepArgs {
     /// The dotted scene key to sweep, e.g. gravity.lambda.
     #[arg(long, value_name = "KEY")]
     param: Option<String>,
-    /// Comma-separated values, e.g. 25,100,250.
+    /// Comma-separated values, e.g. 25,100,250 or thermal,specular
+    /// (numbers, true/false, or strings; "25" in quotes is a string).
     #[arg(long, value_name = "LIST", conflicts_with = "range")]
     values: Option<String>,
     /// start:stop:step (stop included when on the grid).
     #[arg(long, value_name = "A:B:S")]
     range: Option<String>,
+    /// One axis of a grid (repeatable): KEY=a,b,c or KEY=start:stop:step;
+    /// the sweep runs the Cartesian product, first axis outermost (after
+    /// --param/--values, if given). Values may be numbers, true/false or
+    /// strings, e.g. --grid gravity.g=0.004,0.002 --grid
+    /// box.floor.rule=thermal,specular. Replaces a sweep file's axes.
+    #[arg(long, value_name = "KEY=LIST")]
+    grid: Vec<String>,
     /// Independent runs (own seeds) per value [default: 1 or the file's].
     #[arg(long, value_name = "K")]
     replicas: Option<u32>,
@@ -60,6 +68,7 @@ pub fn sweep(a: SweepArgs) -> ExitCode {
         param: a.param,
         values: a.values,
         range: a.range,
+        grid: a.grid,
         replicas: a.replicas,
         out: a.out,
         sets: a.sets,
@@ -202,6 +211,9 @@ pub fn report(a: ReportArgs) -> ExitCode {
 pub fn plot(a: PlotArgs) -> ExitCode {
     finish((|| {
         let data = edisks_study::points_data::load(&a.dir)?;
+        edisks_study::report::paper_shaped(&data).map_err(|why| {
+            edisks_study::input(format!("{}: no figures: {why}", a.dir.display()))
+        })?;
         let phases = edisks_study::phases::classify(&data);
         let out = a.figures.unwrap_or_else(|| a.dir.join("figures"));
         let figs = edisks_study::report::draw(&data, &phases, &out, !a.no_svg)?;

@@ -613,3 +613,116 @@ fn the_slurm_array_runs_every_point_and_sweeps_do_not_share_a_folder() {
     assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
     assert!(stderr(&second).contains("another edisks sweep is running in this folder"));
 }
+
+#[test]
+fn a_grid_with_a_string_parameter_runs_reports_and_skips_finished_points() {
+    let dir = scratch("sweep-grid");
+    let scene = write_scene(&dir, "s.toml", SMALL);
+    let scene = scene.to_str().unwrap();
+    // Elastic disks, so that the specular floor keeps its energy.
+    let args = [
+        "sweep",
+        scene,
+        "--out",
+        "g",
+        "--jobs",
+        "2",
+        "--checkpoint-seconds",
+        "0",
+        "--set",
+        "collisions.restitution=1.0",
+        "--grid",
+        "box.floor.rule=thermal,specular",
+        "--grid",
+        "gravity.lambda=25,50",
+    ];
+    ok(&edisks_cmd(&dir, &args).output().unwrap());
+    let out = dir.join("g");
+    let names: Vec<String> = manifest(&out)["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "000-rulethermal-lambda25.0-r0",
+            "001-rulethermal-lambda50.0-r0",
+            "002-rulespecular-lambda25.0-r0",
+            "003-rulespecular-lambda50.0-r0",
+        ]
+    );
+    let m = manifest(&out);
+    assert_eq!(m["sweep"]["grid"][0]["param"], "box.floor.rule");
+    assert_eq!(m["points"][2]["value"][0], "specular");
+    assert_eq!(m["points"][2]["value"][1], 25.0);
+    for n in &names {
+        let s = summary(&out.join("points").join(n));
+        assert_eq!(s["complete"], true, "{n}");
+        let rule = if n.contains("specular") {
+            "specular"
+        } else {
+            "thermal"
+        };
+        assert_eq!(s["scene"]["box"]["floor"]["rule"], rule, "{n}: {s}");
+    }
+    assert_eq!(done_points(&out).len(), 4);
+
+    // Again, with --idempotent lines: nothing runs a second time.
+    let before = fingerprints(&out);
+    let again = edisks_cmd(&dir, &args).output().unwrap();
+    ok(&again);
+    assert!(
+        stderr(&again).contains("(4 done, 0 to run)"),
+        "{}",
+        stderr(&again)
+    );
+    let commands = std::fs::read_to_string(out.join("commands.txt")).unwrap();
+    let line = commands
+        .lines()
+        .find(|l| l.contains("002-rulespecular-lambda25.0-r0"))
+        .unwrap();
+    assert!(line.contains("--idempotent") && line.contains("--set box.floor.rule=specular"));
+    // A line of commands.txt run again skips its finished point.
+    let words: Vec<&str> = line.split_whitespace().skip(1).collect();
+    ok(&edisks_cmd(&dir, &words).output().unwrap());
+    assert_eq!(fingerprints(&out), before, "a finished point was run again");
+
+    // sweep.csv: one column per parameter; the paper's figures and report
+    // are refused with a reason, not a panic.
+    let r = edisks_cmd(&dir, &["report", "g"]).output().unwrap();
+    let line = ok(&r);
+    assert!(
+        line.contains("grid over box.floor.rule x gravity.lambda"),
+        "{line}"
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut rows = csv.lines();
+    assert!(
+        rows.next()
+            .unwrap()
+            .starts_with("box.floor.rule,gravity.lambda,lambda,phase,replicas,"),
+        "{csv}"
+    );
+    let firsts: Vec<String> = rows
+        .map(|r| r.split(',').take(3).collect::<Vec<_>>().join(","))
+        .collect();
+    assert_eq!(
+        firsts,
+        [
+            "thermal,25,25",
+            "thermal,50,50",
+            "specular,25,25",
+            "specular,50,50"
+        ]
+    );
+    let r = edisks_cmd(&dir, &["report", "g", "--markdown", "g/r.md"])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("--markdown"), "{}", stderr(&r));
+    let r = edisks_cmd(&dir, &["plot", "g"]).output().unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(!out.join("g/r.md").exists());
+}

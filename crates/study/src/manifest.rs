@@ -73,6 +73,10 @@ pub struct Manifest {
 /// The seed rule in words, written into every manifest.
 pub const SEED_RULE: &str = "seed = splitmix64(base_seed ^ splitmix64(index * 2^20 + replica)) & (2^53 - 1); index = position of the value in the list, replica from 0";
 
+/// The seed rule of a grid (the same formula; the index runs over the
+/// Cartesian product).
+pub const SEED_RULE_GRID: &str = "seed = splitmix64(base_seed ^ splitmix64(index * 2^20 + replica)) & (2^53 - 1); index = position of the combination in the grid's Cartesian product (first parameter outermost), replica from 0";
+
 impl Manifest {
     /// The manifest of a sweep about to run in `dir`: its `points`, each
     /// with the status its folder shows, merged with the manifest already
@@ -88,13 +92,13 @@ impl Manifest {
     ) -> Result<Manifest> {
         let old = Manifest::read(dir)?;
         if let Some(old) = &old {
-            if old.sweep.scene != spec.scene || old.sweep.param != spec.param {
+            if old.sweep.scene != spec.scene || old.sweep.params() != spec.params() {
                 return Err(input(format!(
                     "{}: holds a sweep of {} over {}, not {} over {}; use another --out",
                     dir.display(),
-                    old.sweep.param,
+                    old.sweep.params(),
                     old.sweep.scene.display(),
-                    spec.param,
+                    spec.params(),
                     spec.scene.display()
                 )));
             }
@@ -144,7 +148,12 @@ impl Manifest {
             program: format!("edisks {}", env!("CARGO_PKG_VERSION")),
             sweep: spec.clone(),
             base_seed,
-            seed_rule: SEED_RULE.to_string(),
+            seed_rule: if spec.is_grid() {
+                SEED_RULE_GRID
+            } else {
+                SEED_RULE
+            }
+            .to_string(),
             cwd: std::env::current_dir()
                 .map(|p| p.display().to_string())
                 .unwrap_or_default(),
@@ -299,6 +308,30 @@ pub fn write_slurm(m: &Manifest, sweep_dir: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The committed studies' manifests, written before grids existed, read
+    /// and write back byte for byte, and today's planner gives their
+    /// points the same names, seeds and overrides.
+    #[test]
+    fn manifests_from_before_grids_read_back_and_replan_identically() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        for study in ["data/paper-100k", "data/paper-size-30k"] {
+            let dir = root.join(study);
+            let Some(m) = Manifest::read(&dir).unwrap() else {
+                panic!("{study}: no manifest");
+            };
+            let mut bytes = serde_json::to_vec_pretty(&m).unwrap();
+            bytes.push(b'\n');
+            let file = std::fs::read(dir.join(MANIFEST)).unwrap();
+            assert!(bytes == file, "{study}: manifest.json does not round-trip");
+            let planned = crate::sweep_plan::points(&m.sweep, m.base_seed);
+            assert_eq!(planned.len(), m.points.len(), "{study}");
+            for (p, e) in planned.iter().zip(&m.points) {
+                assert_eq!(p, &e.point, "{study}");
+                assert_eq!(e.dir, format!("points/{}", p.name));
+            }
+        }
+    }
 
     #[test]
     fn quoting_keeps_plain_words_and_protects_the_rest() {

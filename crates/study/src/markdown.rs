@@ -177,7 +177,7 @@ fn study(out: &mut String, x: &Inputs) {
         data.groups.len(),
         mn(&lams),
         mx(&lams),
-        m.sweep.param,
+        m.sweep.params(),
         m.sweep.scene.display(),
         m.sweep.replicas,
         more_replicas(&m.sweep),
@@ -220,11 +220,13 @@ fn more_replicas(s: &SweepSpec) -> String {
     let mut out = String::new();
     for e in &s.extra {
         if let Some(r) = e.replicas.filter(|&r| r > s.replicas) {
-            let lambda = |v: f64| if s.param == "gravity.g" { 1.0 / v } else { v };
+            let by_g = s.single().is_some_and(|a| a.param == "gravity.g");
+            let lambda = |v: f64| if by_g { 1.0 / v } else { v };
             let lams: Vec<String> = e
                 .values
                 .iter()
-                .map(|&v| format!("{:.1}", lambda(v)))
+                .filter_map(crate::sweep_spec::SweepValue::as_f64)
+                .map(|v| format!("{:.1}", lambda(v)))
                 .collect();
             out.push_str(&format!(", {r} at Λ = {}", lams.join(", ")));
         }

@@ -120,7 +120,10 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
             already += 1;
             continue;
         }
-        let full = opts.full_at.iter().any(|&v| same(v, e.point.value));
+        let full = opts
+            .full_at
+            .iter()
+            .any(|&v| same(v, e.point.value.number()));
         std::fs::create_dir_all(&to)
             .map_err(|e| StudyError::io(format!("creating {}", to.display()), e))?;
         for file in tables(&from)? {
@@ -132,7 +135,7 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
                 continue;
             }
             let gz = gzip(&bytes)?;
-            let keep = full || kept(&opts.keep, &file, e.point.value, e.point.replica);
+            let keep = full || kept(&opts.keep, &file, e.point.value.number(), e.point.replica);
             if gz.len() as u64 > opts.max_bytes && !keep {
                 record.dropped.push(Dropped {
                     point: e.dir.clone(),

@@ -125,6 +125,7 @@ pub fn replica_phases(g: &Group) -> Vec<Option<Phase>> {
         .map(|r| {
             let one = Group {
                 value: g.value,
+                point_value: g.point_value.clone(),
                 lambda: g.lambda,
                 runs: vec![r.clone()],
                 merged: r
@@ -412,7 +413,9 @@ mod tests {
                     point: Point {
                         name: format!("p{replica}"),
                         index: 0,
-                        value: 0.004,
+                        value: crate::sweep_plan::PointValue::One(
+                            crate::sweep_spec::SweepValue::Number(0.004),
+                        ),
                         replica,
                         seed: 1,
                         overrides: Vec::new(),
@@ -429,6 +432,9 @@ mod tests {
         };
         let g = Group {
             value: 0.004,
+            point_value: crate::sweep_plan::PointValue::One(crate::sweep_spec::SweepValue::Number(
+                0.004,
+            )),
             lambda: 250.0,
             runs: vec![run(20.0, 0), run(5.0, 1)],
             merged: Default::default(),

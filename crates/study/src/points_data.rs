@@ -12,7 +12,7 @@ use crate::keys::{HoleReading, Key};
 use crate::manifest::{Entry, Manifest};
 use crate::merge::{Merged, merge};
 use crate::paper;
-use crate::sweep_plan::same;
+use crate::sweep_plan::PointValue;
 use crate::table::Table;
 use edisks_observables::holes::{Holes, HolesSpec};
 use edisks_observables::weight_for_flatness;
@@ -37,11 +37,14 @@ impl Run {
     }
 }
 
-/// The runs of one parameter value.
+/// The runs of one parameter value (one combination of a grid's values).
 #[derive(Clone, Debug)]
 pub struct Group {
-    /// The parameter's value.
+    /// The parameter's value, if a number of a one-parameter sweep (NaN
+    /// otherwise: see `point_value`).
     pub value: f64,
+    /// The value as the sweep gave it: one per axis.
+    pub point_value: PointValue,
     /// Lambda = 1/g of these runs (NaN without gravity).
     pub lambda: f64,
     /// Finished replicas.
@@ -144,10 +147,14 @@ pub fn load(dir: &Path) -> Result<SweepData> {
             summary,
             scalars,
         };
-        match groups.iter_mut().find(|g| same(g.value, e.point.value)) {
+        match groups
+            .iter_mut()
+            .find(|g| g.point_value.same(&e.point.value))
+        {
             Some(g) => g.runs.push(run),
             None => groups.push(Group {
-                value: e.point.value,
+                value: e.point.value.number(),
+                point_value: e.point.value.clone(),
                 lambda,
                 runs: vec![run],
                 merged: BTreeMap::new(),
@@ -179,7 +186,10 @@ pub fn load(dir: &Path) -> Result<SweepData> {
             g.value
         }
     };
-    groups.sort_by(|a, b| x(a).total_cmp(&x(b)));
+    // A grid's rows stay in the order of its points (first axis outermost).
+    if !manifest.sweep.is_grid() {
+        groups.sort_by(|a, b| x(a).total_cmp(&x(b)));
+    }
     Ok(SweepData {
         dir: dir.to_path_buf(),
         manifest,

@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 
 use edisks_run::envelope::write_atomic;
 
-use crate::error::{Result, StudyError};
+use crate::error::{Result, StudyError, input};
 use crate::keys::Key;
-use crate::phases::{self, Phases};
+use crate::phases::{self, Phase, Phases};
 use crate::plot::{Figure, figures};
 use crate::points_data::{self, SweepData};
 
@@ -40,6 +40,25 @@ pub fn figure_dir(dir: &Path, opts: &ReportOptions) -> PathBuf {
 /// Runs the report; returns a one-line result.
 pub fn report(dir: &Path, opts: &ReportOptions) -> Result<String> {
     let data = points_data::load(dir)?;
+    if let Err(why) = paper_shaped(&data) {
+        // A grid, or values that are not numbers: the table only.
+        let phases = unclassified(&data);
+        let csv = sweep_csv(&data, &phases);
+        write_atomic(&dir.join("sweep.csv"), csv.as_bytes())?;
+        let line = format!(
+            "{}: {} values ({} points finished, {} not); no figures or report: {why}",
+            dir.join("sweep.csv").display(),
+            data.groups.len(),
+            data.groups.iter().map(|g| g.runs.len()).sum::<usize>(),
+            data.unfinished,
+        );
+        if opts.markdown.is_some() || !opts.size.is_empty() {
+            return Err(input(format!(
+                "{line}; --markdown and --size need such a sweep"
+            )));
+        }
+        return Ok(line);
+    }
     let phases = phases::classify(&data);
     let csv = sweep_csv(&data, &phases);
     write_atomic(&dir.join("sweep.csv"), csv.as_bytes())?;
@@ -86,6 +105,41 @@ pub fn report(dir: &Path, opts: &ReportOptions) -> Result<String> {
     ))
 }
 
+/// Whether the paper's classification, figures and report apply: a sweep
+/// of one parameter over numbers (gravity.g or gravity.lambda for the
+/// paper's Lambda axis; other numeric parameters as the size study's
+/// box.width). Err says why not, for a grid or non-numeric values.
+pub fn paper_shaped(data: &SweepData) -> std::result::Result<(), String> {
+    let s = &data.manifest.sweep;
+    if s.is_grid() {
+        return Err(format!(
+            "the sweep is a grid over {}, and the paper's figures and report are for a sweep of one \
+             numeric parameter (gravity.g or gravity.lambda)",
+            s.params()
+        ));
+    }
+    if s.numeric_values().is_none() {
+        return Err(format!(
+            "{} takes values that are not numbers, and the paper's figures and report are for a \
+             sweep of one numeric parameter (gravity.g or gravity.lambda)",
+            s.params()
+        ));
+    }
+    Ok(())
+}
+
+/// Every group's phase unknown (sweeps the paper's rule does not read).
+fn unclassified(data: &SweepData) -> Phases {
+    Phases {
+        phase: vec![Phase::Unknown; data.groups.len()],
+        cl: None,
+        lg: None,
+        cusps_a: None,
+        cusps_mu: None,
+        out_of_order: Vec::new(),
+    }
+}
+
 /// Draws every figure into `out`; returns the figures drawn.
 pub fn draw(data: &SweepData, phases: &Phases, out: &Path, svg: bool) -> Result<Vec<Figure>> {
     let mut figs = figures::sweep_figures(data, phases);
@@ -104,8 +158,19 @@ fn cell(x: f64) -> String {
     }
 }
 
-/// sweep.csv: `<param>, lambda, phase, replicas`, then `key, key_err` for
-/// every scalar of any point (empty where unknown).
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// sweep.csv: one column per swept parameter (`<param>`; in a grid one per
+/// axis, in the axes' order), `lambda, phase, replicas`, then `key,
+/// key_err` for every scalar of any point (empty where unknown). Phase is
+/// `?` for a sweep the paper's rule does not classify (a grid, strings).
 pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
     let keys: BTreeSet<&String> = data
         .groups
@@ -113,16 +178,29 @@ pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
         .flat_map(|g| g.merged.keys())
         .filter(|k| **k != Key::Lambda.name())
         .collect();
-    let mut s = format!("{},lambda,phase,replicas", data.manifest.sweep.param);
+    let params: Vec<String> = data
+        .manifest
+        .sweep
+        .axes
+        .iter()
+        .map(|a| csv_field(&a.param))
+        .collect();
+    let mut s = format!("{},lambda,phase,replicas", params.join(","));
     for k in &keys {
         let _ = write!(s, ",{k},{k}_err");
     }
     s.push('\n');
     for (g, p) in data.groups.iter().zip(&phases.phase) {
+        let values: Vec<String> = g
+            .point_value
+            .values()
+            .iter()
+            .map(|v| csv_field(&v.to_string()))
+            .collect();
         let _ = write!(
             s,
             "{},{},{},{}",
-            g.value,
+            values.join(","),
             cell(g.lambda),
             p.name(),
             g.runs.len()

@@ -1,19 +1,165 @@
-//! What a sweep is: a base scene, one parameter, its values, replicas and
-//! overrides, from the command line or from a sweep file
-//! (`scenes/sweeps/*.toml`, a `[sweep]` table; see paper-main.toml).
+//! What a sweep is: a base scene, one parameter or a grid of several
+//! (their Cartesian product), their values, replicas and overrides, from
+//! the command line or from a sweep file (`scenes/sweeps/*.toml`, a
+//! `[sweep]` table; see paper-main.toml).
+//!
+//! Values are TOML values: numbers, booleans or strings (e.g.
+//! `box.floor.rule` = thermal, specular). A grid is written in a sweep file
+//! as an array of axes, in the order their values nest (the first axis
+//! outermost):
+//!
+//! ```toml
+//! [sweep]
+//! scene = "paper-base.toml"
+//! grid = [
+//!     { param = "gravity.g", values = [0.004, 0.002] },
+//!     { param = "box.floor.rule", values = ["thermal", "specular"] },
+//! ]
+//! ```
+//!
+//! and on the command line as `--grid KEY=a,b,c` (repeatable; `--param KEY
+//! --values LIST`, if also given, is the first axis).
 
+use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Result, StudyError, input};
 use serde::{Deserialize, Serialize};
+
+/// One value of a swept parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SweepValue {
+    /// A number (integers too: an override writes it as a float, `25.0`,
+    /// as sweeps always have).
+    Number(f64),
+    /// `true` or `false`.
+    Bool(bool),
+    /// A string, e.g. `specular`.
+    Text(String),
+}
+
+impl SweepValue {
+    /// The number, if it is one.
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            SweepValue::Number(x) => Some(*x),
+            _ => None,
+        }
+    }
+
+    /// Equal values: numbers to 1e-12 relative ([`crate::sweep_plan::same`]),
+    /// the rest exactly.
+    pub fn same(&self, other: &SweepValue) -> bool {
+        match (self, other) {
+            (SweepValue::Number(a), SweepValue::Number(b)) => crate::sweep_plan::same(*a, *b),
+            (a, b) => a == b,
+        }
+    }
+
+    /// One item of a command-line list: a number if it reads as one,
+    /// `true`/`false`, a TOML string in quotes (`"25"` is text), else the
+    /// bare word as text.
+    pub fn parse_item(s: &str) -> SweepValue {
+        let s = s.trim();
+        if let Ok(x) = s.parse::<f64>() {
+            return SweepValue::Number(x);
+        }
+        match s {
+            "true" => return SweepValue::Bool(true),
+            "false" => return SweepValue::Bool(false),
+            _ => {}
+        }
+        if s.len() >= 2
+            && (s.starts_with('"') && s.ends_with('"') || s.starts_with('\'') && s.ends_with('\''))
+        {
+            return SweepValue::Text(s[1..s.len() - 1].to_string());
+        }
+        SweepValue::Text(s.to_string())
+    }
+
+    /// The value as an override's right-hand side, read back by `--set` as
+    /// the same TOML type: numbers as the shortest exact decimal with a
+    /// point (`25.0`), booleans bare, strings bare when `--set` reads the
+    /// bare word as that string (`specular`), else TOML-quoted (`"true"`).
+    pub fn override_text(&self) -> String {
+        match self {
+            SweepValue::Number(x) => crate::sweep_plan::value_text(*x),
+            SweepValue::Bool(b) => b.to_string(),
+            SweepValue::Text(t) => {
+                let bare = edisks_run::Override::parse(&format!("k={t}"))
+                    .is_ok_and(|o| o.value == toml::Value::String(t.clone()));
+                if bare && !t.is_empty() && t.trim() == t && !t.starts_with(['"', '\'']) {
+                    t.clone()
+                } else {
+                    toml::Value::String(t.clone()).to_string()
+                }
+            }
+        }
+    }
+
+    /// The value in a folder name: numbers as in overrides, strings with
+    /// every character but ASCII letters, digits and `.+_-` made `_` (at
+    /// most 40 of them). Names stay unique by their index prefix.
+    pub fn name_text(&self) -> String {
+        match self {
+            SweepValue::Number(x) => crate::sweep_plan::value_text(*x),
+            SweepValue::Bool(b) => b.to_string(),
+            SweepValue::Text(t) => {
+                let s: String = t
+                    .chars()
+                    .take(40)
+                    .map(|c| {
+                        if c.is_ascii_alphanumeric() || ".+_-".contains(c) {
+                            c
+                        } else {
+                            '_'
+                        }
+                    })
+                    .collect();
+                if s.is_empty() || s.chars().all(|c| c == '.') {
+                    "_".to_string()
+                } else {
+                    s
+                }
+            }
+        }
+    }
+}
+
+impl fmt::Display for SweepValue {
+    /// Numbers as Rust prints them (as sweep.csv always has), booleans and
+    /// strings as they are.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SweepValue::Number(x) => write!(f, "{x}"),
+            SweepValue::Bool(b) => write!(f, "{b}"),
+            SweepValue::Text(t) => f.write_str(t),
+        }
+    }
+}
+
+/// One swept parameter and its values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// The dotted key swept, e.g. `gravity.lambda`.
+    pub param: String,
+    /// Its values, in the order given.
+    pub values: Vec<SweepValue>,
+}
 
 /// Overrides that apply only to the points with some of the values
 /// (e.g. the surface measurement only in the condensed phase).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Extra {
+    /// The parameter whose values these are: may be left out in a sweep of
+    /// one parameter, must be given in a grid (the extra then applies to
+    /// every point whose value of `param` is one of `values`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub param: Option<String>,
     /// The parameter values it applies to.
-    pub values: Vec<f64>,
+    pub values: Vec<SweepValue>,
     /// `key=value` overrides, as with `--set`.
     #[serde(default)]
     pub set: Vec<String>,
@@ -23,14 +169,28 @@ pub struct Extra {
     pub replicas: Option<u32>,
 }
 
+/// An axis as a sweep file writes it: values, or a range, or both.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisTable {
+    param: String,
+    #[serde(default)]
+    values: Vec<SweepValue>,
+    #[serde(default)]
+    range: Option<String>,
+}
+
 /// A sweep file's `[sweep]` table.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepTable {
     scene: PathBuf,
+    #[serde(default)]
     param: String,
     #[serde(default)]
-    values: Vec<f64>,
+    values: Vec<SweepValue>,
+    #[serde(default)]
+    grid: Vec<AxisTable>,
     #[serde(default)]
     range: Option<String>,
     #[serde(default = "one")]
@@ -56,16 +216,20 @@ struct SweepFile {
 }
 
 /// A sweep, resolved: paths as the sweep's working folder sees them.
+///
+/// In manifest.json a sweep of one parameter is recorded as `param` and
+/// `values` (as before grids existed, so older manifests read and
+/// re-write byte for byte), a grid as `grid`, a list of axes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "SpecRepr", into = "SpecRepr")]
 pub struct SweepSpec {
     /// The sweep file, if there was one.
     pub sweep_file: Option<PathBuf>,
     /// The base scene file.
     pub scene: PathBuf,
-    /// The dotted key swept, e.g. `gravity.lambda`.
-    pub param: String,
-    /// Its values, in the order given.
-    pub values: Vec<f64>,
+    /// The swept parameters, the first outermost: one for a plain sweep,
+    /// several for a grid (their Cartesian product).
+    pub axes: Vec<Axis>,
     /// Independent replicas per value.
     pub replicas: u32,
     /// Overrides applied to every point (before the parameter and the seed).
@@ -76,6 +240,104 @@ pub struct SweepSpec {
     pub out: PathBuf,
     /// Checkpoint interval of each point (wall seconds).
     pub checkpoint_seconds: f64,
+}
+
+impl SweepSpec {
+    /// The one axis of a sweep that is not a grid.
+    pub fn single(&self) -> Option<&Axis> {
+        match self.axes.as_slice() {
+            [a] => Some(a),
+            _ => None,
+        }
+    }
+
+    /// True for a sweep over more than one parameter.
+    pub fn is_grid(&self) -> bool {
+        self.axes.len() > 1
+    }
+
+    /// The parameters, joined by ` x ` (for messages and the report).
+    pub fn params(&self) -> String {
+        self.axes
+            .iter()
+            .map(|a| a.param.as_str())
+            .collect::<Vec<_>>()
+            .join(" x ")
+    }
+
+    /// The numeric values of a one-parameter sweep of numbers (what the
+    /// paper's report reads), else None.
+    pub fn numeric_values(&self) -> Option<Vec<f64>> {
+        self.single()?
+            .values
+            .iter()
+            .map(SweepValue::as_f64)
+            .collect()
+    }
+}
+
+/// The manifest's form of a [`SweepSpec`] (field order as it always was).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct SpecRepr {
+    sweep_file: Option<PathBuf>,
+    scene: PathBuf,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    param: String,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    values: Vec<SweepValue>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    grid: Vec<Axis>,
+    replicas: u32,
+    sets: Vec<String>,
+    extra: Vec<Extra>,
+    out: PathBuf,
+    checkpoint_seconds: f64,
+}
+
+impl From<SpecRepr> for SweepSpec {
+    fn from(r: SpecRepr) -> Self {
+        let mut axes = Vec::new();
+        if !r.param.is_empty() || !r.values.is_empty() {
+            axes.push(Axis {
+                param: r.param,
+                values: r.values,
+            });
+        }
+        axes.extend(r.grid);
+        SweepSpec {
+            sweep_file: r.sweep_file,
+            scene: r.scene,
+            axes,
+            replicas: r.replicas,
+            sets: r.sets,
+            extra: r.extra,
+            out: r.out,
+            checkpoint_seconds: r.checkpoint_seconds,
+        }
+    }
+}
+
+impl From<SweepSpec> for SpecRepr {
+    fn from(s: SweepSpec) -> Self {
+        let (param, values, grid) = if s.axes.len() == 1 {
+            let a = s.axes.into_iter().next().expect("one axis");
+            (a.param, a.values, Vec::new())
+        } else {
+            (String::new(), Vec::new(), s.axes)
+        };
+        SpecRepr {
+            sweep_file: s.sweep_file,
+            scene: s.scene,
+            param,
+            values,
+            grid,
+            replicas: s.replicas,
+            sets: s.sets,
+            extra: s.extra,
+            out: s.out,
+            checkpoint_seconds: s.checkpoint_seconds,
+        }
+    }
 }
 
 /// What the command line gave (each may be absent when a sweep file is used).
@@ -89,6 +351,8 @@ pub struct CliSweep {
     pub values: Option<String>,
     /// --range start:stop:step.
     pub range: Option<String>,
+    /// --grid KEY=LIST (repeatable): the axes of a grid.
+    pub grid: Vec<String>,
     /// --replicas.
     pub replicas: Option<u32>,
     /// --out.
@@ -121,8 +385,7 @@ pub fn resolve(cli: &CliSweep) -> Result<SweepSpec> {
         SweepSpec {
             sweep_file: None,
             scene: cli.file.clone(),
-            param: String::new(),
-            values: Vec::new(),
+            axes: Vec::new(),
             replicas: 1,
             sets: Vec::new(),
             extra: Vec::new(),
@@ -130,14 +393,48 @@ pub fn resolve(cli: &CliSweep) -> Result<SweepSpec> {
             checkpoint_seconds: DEFAULT_CHECKPOINT_SECONDS,
         }
     };
-    if let Some(p) = &cli.param {
-        spec.param = p.trim().to_string();
-    }
-    if let Some(v) = &cli.values {
-        spec.values = parse_list(v)?;
-    }
-    if let Some(r) = &cli.range {
-        spec.values = parse_range(r)?;
+    let one_axis = cli.param.is_some() || cli.values.is_some() || cli.range.is_some();
+    if !cli.grid.is_empty() {
+        // The command line's axes replace the file's.
+        let mut axes = Vec::new();
+        if one_axis {
+            let param = cli.param.as_deref().map(str::trim).unwrap_or_default();
+            if param.is_empty() {
+                return Err(input(
+                    "sweep: --values or --range with --grid needs --param KEY (the first axis)",
+                ));
+            }
+            axes.push(Axis {
+                param: param.to_string(),
+                values: cli_values(cli)?,
+            });
+        }
+        for g in &cli.grid {
+            axes.push(parse_grid_arg(g)?);
+        }
+        spec.axes = axes;
+    } else if one_axis {
+        if spec.is_grid() {
+            return Err(input(format!(
+                "sweep: {} sweeps a grid ({}); --param, --values and --range change one \
+                 parameter: give the whole grid with --grid KEY=LIST (repeatable)",
+                cli.file.display(),
+                spec.params()
+            )));
+        }
+        if spec.axes.is_empty() {
+            spec.axes.push(Axis {
+                param: String::new(),
+                values: Vec::new(),
+            });
+        }
+        let axis = &mut spec.axes[0];
+        if let Some(p) = &cli.param {
+            axis.param = p.trim().to_string();
+        }
+        if cli.values.is_some() || cli.range.is_some() {
+            axis.values = cli_values(cli)?;
+        }
     }
     if let Some(k) = cli.replicas {
         spec.replicas = k;
@@ -158,19 +455,75 @@ pub fn resolve(cli: &CliSweep) -> Result<SweepSpec> {
 }
 
 fn check(spec: &SweepSpec) -> Result<()> {
-    if spec.param.is_empty() {
+    if spec.axes.is_empty() || spec.axes.iter().any(|a| a.param.is_empty()) {
         return Err(input(
-            "sweep: no parameter: give --param KEY (e.g. gravity.lambda) or a sweep file",
+            "sweep: no parameter: give --param KEY (e.g. gravity.lambda), --grid KEY=LIST, \
+             or a sweep file",
         ));
     }
-    if spec.values.is_empty() {
+    for a in &spec.axes {
+        if a.values.is_empty() {
+            return Err(input(format!(
+                "sweep: no values for {}: give --values a,b,c or --range start:stop:step",
+                a.param
+            )));
+        }
+        if let Some(v) = a
+            .values
+            .iter()
+            .filter_map(SweepValue::as_f64)
+            .find(|v| !v.is_finite())
+        {
+            return Err(input(format!("sweep: value {v} is not a finite number")));
+        }
+        if a.param == "run.seed" {
+            return Err(input(
+                "sweep: run.seed is set per point by the sweep; use --replicas for independent runs",
+            ));
+        }
+    }
+    for (i, a) in spec.axes.iter().enumerate() {
+        if let Some(b) = spec.axes[..i].iter().find(|b| {
+            b.param == a.param
+                || a.param.starts_with(&format!("{}.", b.param))
+                || b.param.starts_with(&format!("{}.", a.param))
+        }) {
+            return Err(input(format!(
+                "sweep: the grid sets {} and {}: each parameter once, none inside another",
+                b.param, a.param
+            )));
+        }
+    }
+    let points: usize = spec
+        .axes
+        .iter()
+        .map(|a| a.values.len())
+        .try_fold(1usize, |n, k| n.checked_mul(k))
+        .unwrap_or(usize::MAX);
+    if points > 100_000 {
         return Err(input(format!(
-            "sweep: no values for {}: give --values a,b,c or --range start:stop:step",
-            spec.param
+            "sweep: the grid has {points} points: allowed is at most 100000"
         )));
     }
-    if let Some(v) = spec.values.iter().find(|v| !v.is_finite()) {
-        return Err(input(format!("sweep: value {v} is not a finite number")));
+    for e in &spec.extra {
+        match (&e.param, spec.single()) {
+            (None, Some(_)) => {}
+            (None, None) => {
+                return Err(input(format!(
+                    "sweep: an extra (values {}) in a grid over {} must name its parameter: \
+                     param = \"KEY\" (it then applies to every point with one of its values)",
+                    list_text(&e.values),
+                    spec.params()
+                )));
+            }
+            (Some(p), _) if !spec.axes.iter().any(|a| &a.param == p) => {
+                return Err(input(format!(
+                    "sweep: an extra names param = {p:?}, which the sweep does not sweep ({})",
+                    spec.params()
+                )));
+            }
+            _ => {}
+        }
     }
     if spec.replicas == 0 || spec.replicas > 1000 {
         return Err(input(format!(
@@ -194,12 +547,49 @@ fn check(spec: &SweepSpec) -> Result<()> {
             spec.checkpoint_seconds
         )));
     }
-    if spec.param == "run.seed" {
-        return Err(input(
-            "sweep: run.seed is set per point by the sweep; use --replicas for independent runs",
-        ));
-    }
     Ok(())
+}
+
+fn list_text(v: &[SweepValue]) -> String {
+    v.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The values of --values or --range.
+fn cli_values(cli: &CliSweep) -> Result<Vec<SweepValue>> {
+    match (&cli.values, &cli.range) {
+        (Some(v), _) => Ok(parse_values(v)),
+        (None, Some(r)) => Ok(numbers(parse_range(r)?)),
+        (None, None) => Ok(Vec::new()),
+    }
+}
+
+fn numbers(v: Vec<f64>) -> Vec<SweepValue> {
+    v.into_iter().map(SweepValue::Number).collect()
+}
+
+/// `--grid KEY=a,b,c` or `--grid KEY=start:stop:step`.
+pub fn parse_grid_arg(arg: &str) -> Result<Axis> {
+    let Some((key, list)) = arg.split_once('=') else {
+        return Err(input(format!(
+            "--grid {arg}: expected KEY=a,b,c or KEY=start:stop:step, e.g. --grid box.floor.rule=thermal,specular"
+        )));
+    };
+    let param = key.trim().to_string();
+    if param.is_empty() {
+        return Err(input(format!("--grid {arg}: no key before the '='")));
+    }
+    let values = if !list.contains(',') && list.matches(':').count() == 2 {
+        match parse_range(list) {
+            Ok(v) => numbers(v),
+            Err(_) => parse_values(list),
+        }
+    } else {
+        parse_values(list)
+    };
+    Ok(Axis { param, values })
 }
 
 fn from_file(path: &Path) -> Result<SweepSpec> {
@@ -215,15 +605,37 @@ fn from_file(path: &Path) -> Result<SweepSpec> {
     } else {
         folder.join(&t.scene)
     };
-    let mut values = t.values.clone();
-    if let Some(r) = &t.range {
-        values.extend(parse_range(r)?);
+    let mut axes = Vec::new();
+    if !t.param.trim().is_empty() || !t.values.is_empty() || t.range.is_some() {
+        if !t.grid.is_empty() {
+            return Err(input(format!(
+                "{}: [sweep] has both param/values and grid: put every parameter in grid",
+                path.display()
+            )));
+        }
+        let mut values = t.values.clone();
+        if let Some(r) = &t.range {
+            values.extend(numbers(parse_range(r)?));
+        }
+        axes.push(Axis {
+            param: t.param.trim().to_string(),
+            values,
+        });
+    }
+    for a in t.grid {
+        let mut values = a.values;
+        if let Some(r) = &a.range {
+            values.extend(numbers(parse_range(r)?));
+        }
+        axes.push(Axis {
+            param: a.param.trim().to_string(),
+            values,
+        });
     }
     Ok(SweepSpec {
         sweep_file: Some(path.to_path_buf()),
         scene: normalise(&scene),
-        param: t.param.trim().to_string(),
-        values,
+        axes,
         replicas: t.replicas,
         sets: t.set,
         extra: t.extra,
@@ -252,7 +664,15 @@ fn normalise(p: &Path) -> PathBuf {
     out
 }
 
-/// `a,b,c`.
+/// `a,b,c` of any values ([`SweepValue::parse_item`]).
+pub fn parse_values(s: &str) -> Vec<SweepValue> {
+    s.split(',')
+        .filter(|p| !p.trim().is_empty())
+        .map(SweepValue::parse_item)
+        .collect()
+}
+
+/// `a,b,c` of numbers.
 pub fn parse_list(s: &str) -> Result<Vec<f64>> {
     s.split(',')
         .filter(|p| !p.trim().is_empty())
@@ -314,6 +734,157 @@ mod tests {
     fn lists_parse() {
         assert_eq!(parse_list("25, 100,250").unwrap(), vec![25.0, 100.0, 250.0]);
         assert!(parse_list("25,x").is_err());
+    }
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        std::fs::create_dir_all(dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn tmp(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("edisks-spec-{}-{name}", std::process::id()));
+        std::fs::remove_dir_all(&d).ok();
+        d
+    }
+
+    #[test]
+    fn a_file_grid_keeps_its_axes_order_and_value_types() {
+        let d = tmp("grid");
+        let f = write(
+            &d,
+            "g.toml",
+            r#"[sweep]
+scene = "s.toml"
+grid = [
+    { param = "gravity.g", values = [0.004, 2] },
+    { param = "box.floor.rule", values = ["thermal", "specular"] },
+    { param = "a.flag", values = [true, false] },
+    { param = "collisions.restitution", range = "0.9:0.95:0.05" },
+]
+[[sweep.extra]]
+param = "box.floor.rule"
+values = ["specular"]
+replicas = 2
+"#,
+        );
+        let s = resolve(&CliSweep {
+            file: f,
+            ..Default::default()
+        })
+        .unwrap();
+        let params: Vec<&str> = s.axes.iter().map(|a| a.param.as_str()).collect();
+        assert_eq!(
+            params,
+            [
+                "gravity.g",
+                "box.floor.rule",
+                "a.flag",
+                "collisions.restitution"
+            ]
+        );
+        assert_eq!(
+            s.axes[0].values,
+            [SweepValue::Number(0.004), SweepValue::Number(2.0)]
+        );
+        assert_eq!(s.axes[1].values[1], SweepValue::Text("specular".into()));
+        assert_eq!(s.axes[2].values[0], SweepValue::Bool(true));
+        assert_eq!(s.axes[3].values.len(), 2);
+        assert!(s.is_grid() && s.numeric_values().is_none());
+        // The manifest's form reads back as the same sweep.
+        let json = serde_json::to_string(&s).unwrap();
+        assert!(json.contains("\"grid\"") && !json.contains("\"param\":\"\""));
+        assert_eq!(serde_json::from_str::<SweepSpec>(&json).unwrap(), s);
+
+        // An extra that names no parameter is refused in a grid.
+        let f = write(
+            &d,
+            "bad.toml",
+            r#"[sweep]
+scene = "s.toml"
+grid = [{ param = "a.x", values = [1, 2] }, { param = "a.y", values = [1] }]
+[[sweep.extra]]
+values = [1]
+set = ["run.sample_interval=2.0"]
+"#,
+        );
+        let e = resolve(&CliSweep {
+            file: f.clone(),
+            ..Default::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("must name its parameter"), "{e}");
+        // --values cannot change one axis of a grid.
+        let e = resolve(&CliSweep {
+            file: write(
+                &d,
+                "g2.toml",
+                "[sweep]\nscene = \"s.toml\"\ngrid = [{ param = \"a.x\", values = [1] }, { param = \"a.y\", values = [1] }]\n",
+            ),
+            values: Some("3".into()),
+            ..Default::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("--grid"), "{e}");
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    #[test]
+    fn the_command_line_makes_grids_and_typed_values() {
+        let d = tmp("cli");
+        let scene = write(&d, "scene.toml", "[run]\nseed = 1\n");
+        let s = resolve(&CliSweep {
+            file: scene.clone(),
+            param: Some("gravity.g".into()),
+            values: Some("0.004,0.002".into()),
+            grid: vec![
+                "box.floor.rule=thermal,specular".into(),
+                "collisions.restitution=0.9:1.0:0.05".into(),
+                "a.b=true,\"25\"".into(),
+            ],
+            ..Default::default()
+        })
+        .unwrap();
+        assert_eq!(s.axes.len(), 4);
+        assert_eq!(
+            s.params(),
+            "gravity.g x box.floor.rule x collisions.restitution x a.b"
+        );
+        assert_eq!(s.axes[2].values.len(), 3);
+        assert_eq!(
+            s.axes[3].values,
+            [SweepValue::Bool(true), SweepValue::Text("25".into())]
+        );
+        assert_eq!(
+            parse_values("25, specular ,false"),
+            [
+                SweepValue::Number(25.0),
+                SweepValue::Text("specular".into()),
+                SweepValue::Bool(false)
+            ]
+        );
+        // A plain string sweep is one axis, not a grid.
+        let s = resolve(&CliSweep {
+            file: scene.clone(),
+            param: Some("box.floor.rule".into()),
+            values: Some("thermal,specular".into()),
+            ..Default::default()
+        })
+        .unwrap();
+        assert!(!s.is_grid());
+        assert!(parse_grid_arg("nokey").is_err());
+        let e = resolve(&CliSweep {
+            file: scene,
+            grid: vec!["a.b=1".into(), "a.b=2".into()],
+            ..Default::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("each parameter once"), "{e}");
+        std::fs::remove_dir_all(&d).ok();
     }
 
     #[test]

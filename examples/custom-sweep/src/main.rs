@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use edisks::run::{Options, Outcome, Silent};
 use edisks::study::keys::Key;
 use edisks::study::manifest::Manifest;
-use edisks::study::sweep_spec::SweepSpec;
+use edisks::study::sweep_spec::{Axis, SweepSpec, SweepValue};
 use edisks::study::{phases, points_data, sweep_plan};
 
 type Error = Box<dyn std::error::Error>;
@@ -35,8 +35,10 @@ fn sweep(out: &Path, lambdas: &[f64], collisions: u32) -> Result<Vec<(f64, Strin
     let spec = SweepSpec {
         sweep_file: None,
         scene,
-        param: "gravity.lambda".into(),
-        values: lambdas.to_vec(),
+        axes: vec![Axis {
+            param: "gravity.lambda".into(),
+            values: lambdas.iter().map(|&l| SweepValue::Number(l)).collect(),
+        }],
         replicas: 1,
         sets: vec![
             "box.width=20".into(),
