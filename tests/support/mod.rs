@@ -20,7 +20,7 @@ pub fn periodic_box(n: usize, width: f64, height: f64) -> Scene {
 
 /// A state to start from: disks at `r` with velocities `v` at time 0.
 pub fn state(scene: &Scene, r: &[[f64; 2]], v: &[[f64; 2]]) -> Checkpoint {
-    let res = scene.resolve().expect("valid scene");
+    let res = scene.resolve().expect("valid scene").geometry();
     Checkpoint {
         format: CHECKPOINT_FORMAT,
         n: r.len(),

@@ -77,7 +77,7 @@ pub enum SweepOutcome {
 pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
     let spec = sweep_spec::resolve(cli)?;
     let base = scene_file::load(&spec.scene, &spec.sets)?;
-    let base_seed = base.file.run.seed;
+    let base_seed = base.file().scene.run.seed;
     let points = sweep_plan::points(&spec, base_seed);
     // Every point's overrides are checked before anything runs: a typo in
     // an `extra` set fails now, not an hour in.
@@ -95,8 +95,8 @@ pub fn sweep(cli: &CliSweep, opts: &SweepOptions) -> Result<SweepOutcome> {
         &spec,
         &dir,
         base_seed,
-        base.resolved.n,
-        base.info.width,
+        base.info().n,
+        base.info().width,
         points,
     )?;
     manifest.write(&dir)?;

@@ -11,8 +11,8 @@ use crate::init::{Configuration, Given, Placement, place};
 use crate::rules::{CollisionRule, Elastic, Inelastic, Tc};
 use crate::system::System;
 use crate::{
-    BoxKind, CHECKPOINT_FORMAT, Checkpoint, EngineError, FloorSpec, Observer, Resolved, Scene,
-    Simulation, SystemInfo, TopSpec,
+    CHECKPOINT_FORMAT, Checkpoint, EngineError, FloorSpec, Observer, Resolved, ResolvedScene,
+    Simulation, SystemInfo, ToResolved, TopSpec,
 };
 
 /// Cells in a column's grid, at most, per disk: above the grid the top row's
@@ -29,39 +29,41 @@ struct Parts<O> {
     rng: Rng,
     observer: O,
     info: SystemInfo,
-    scene: Scene,
+    scene: ResolvedScene,
     resume: Option<Checkpoint>,
 }
 
-/// Builds a system from a scene and, optionally, a state to start from.
-pub fn build<O: Observer + Send + 'static>(
-    scene: &Scene,
+/// Builds a system from a scene (a [`ResolvedScene`], or a
+/// [`crate::Scene`] resolved here) and, optionally, a state to start from.
+pub fn build<S: ToResolved + ?Sized, O: Observer + Send + 'static>(
+    scene: &S,
     start: Option<&Checkpoint>,
     observer: O,
 ) -> Result<Box<dyn Simulation<O>>, EngineError> {
     let given = start.map_or(Given::Nothing, Given::State);
-    build_given(scene, given, observer)
+    build_given(scene.to_resolved()?.into_owned(), given, observer)
 }
 
 /// Builds a system of `scene` whose disks start as `configuration` says
 /// (`start.kind = "xyz"`: the caller has read the file). A configuration
 /// that does not fit the box is refused with the disks it concerns.
-pub fn build_from<O: Observer + Send + 'static>(
-    scene: &Scene,
+pub fn build_from<S: ToResolved + ?Sized, O: Observer + Send + 'static>(
+    scene: &S,
     configuration: &Configuration,
     observer: O,
 ) -> Result<Box<dyn Simulation<O>>, EngineError> {
+    let scene = scene.to_resolved()?.into_owned();
     build_given(scene, Given::Configuration(configuration), observer)
 }
 
 fn build_given<O: Observer + Send + 'static>(
-    scene: &Scene,
+    scene: ResolvedScene,
     start: Given<'_>,
     observer: O,
 ) -> Result<Box<dyn Simulation<O>>, EngineError> {
-    let res = scene.resolve()?;
-    let mut rng = rng_from_seed(scene.run.seed);
-    let Placement { r, v } = place(scene, &res, start, &mut rng)?;
+    let res = scene.geometry();
+    let mut rng = rng_from_seed(scene.scene().run.seed);
+    let Placement { r, v } = place(scene.scene(), &res, start, &mut rng)?;
     let disks = Disks::new(
         &r,
         &v,
@@ -69,14 +71,13 @@ fn build_given<O: Observer + Send + 'static>(
         vec![0; res.n],
         &vec![u32::MAX; res.n],
     );
-    let info = info_of(scene, &res);
     let parts = Parts {
         res,
         disks,
         rng,
         observer,
-        info,
-        scene: scene.clone(),
+        info: scene.info(),
+        scene,
         resume: None,
     };
     let sim = dispatch(parts)?;
@@ -92,13 +93,13 @@ fn build_given<O: Observer + Send + 'static>(
 }
 
 /// Continues from a checkpoint of the same scene, bit for bit.
-pub fn restore<O: Observer + Send + 'static>(
-    scene: &Scene,
+pub fn restore<S: ToResolved + ?Sized, O: Observer + Send + 'static>(
+    scene: &S,
     ck: &Checkpoint,
     observer: O,
 ) -> Result<Box<dyn Simulation<O>>, EngineError> {
-    let res = scene.resolve()?;
-    let info = info_of(scene, &res);
+    let resolved = scene.to_resolved()?.into_owned();
+    let (res, info, scene) = (resolved.geometry(), resolved.info(), resolved.scene());
     if ck.format != CHECKPOINT_FORMAT {
         return Err(EngineError::State(format!(
             "checkpoint format {} (this program reads {CHECKPOINT_FORMAT})",
@@ -150,22 +151,10 @@ pub fn restore<O: Observer + Send + 'static>(
         rng: ck.rng.restore(),
         observer,
         info,
-        scene: scene.clone(),
+        scene: resolved,
         resume: Some(ck.clone()),
     };
     dispatch(parts)
-}
-
-fn info_of(scene: &Scene, res: &Resolved) -> SystemInfo {
-    SystemInfo {
-        n: res.n,
-        width: res.width,
-        height: res.height,
-        g: res.g,
-        diameter: 1.0,
-        mass: 1.0,
-        periodic_y: scene.domain.kind == BoxKind::Periodic,
-    }
 }
 
 fn dispatch<O: Observer + Send + 'static>(
@@ -192,7 +181,7 @@ fn with_field<F: Field, O: Observer + Send + 'static>(
             allowed: "see the floor rule's documentation".into(),
         })
     };
-    let floor = match p.scene.domain.floor {
+    let floor = match p.scene.scene().domain.floor {
         FloorSpec::Thermal { temperature } => {
             FloorRule::Thermal(ThermalWall::new(temperature).map_err(wall_err)?)
         }
@@ -205,7 +194,7 @@ fn with_field<F: Field, O: Observer + Send + 'static>(
             accommodation,
         } => FloorRule::Maxwell(MaxwellWall::new(temperature, accommodation).map_err(wall_err)?),
     };
-    let lid = match p.scene.domain.top {
+    let lid = match p.scene.scene().domain.top {
         TopSpec::Open => None,
         TopSpec::Lid { height } => Some(height),
     };
@@ -217,8 +206,8 @@ fn with_boundary<F: Field, B: Boundary, O: Observer + Send + 'static>(
     boundary: B,
     p: Parts<O>,
 ) -> Result<Box<dyn Simulation<O>>, EngineError> {
-    let r = p.scene.collisions.restitution;
-    match p.scene.collisions.tc {
+    let r = p.scene.scene().collisions.restitution;
+    match p.scene.scene().collisions.tc {
         Some(tc) => {
             let last = match &p.resume {
                 Some(ck) => ck.last_collision.clone().unwrap_or_default(),
@@ -254,7 +243,7 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
     } else {
         res.width
     };
-    let cell_size = scene.run.cell_size.max(if info.periodic_y {
+    let cell_size = scene.scene().run.cell_size.max(if info.periodic_y {
         (area / budget).sqrt()
     } else {
         area / budget
@@ -297,8 +286,8 @@ fn finish<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static>
         grid,
         rng,
         info,
-        scene.collisions.restitution,
-        scene.run.rebase_interval,
+        scene.scene().collisions.restitution,
+        scene.scene().run.rebase_interval,
         resume.as_ref(),
     );
     Ok(Box::new(sys))

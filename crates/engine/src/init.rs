@@ -389,7 +389,7 @@ mod tests {
     /// A column of 4 x 2 = 8 disks, and a loose configuration of them.
     fn column() -> (Scene, Resolved, Vec<Vec2>) {
         let scene = Scene::column(4.0, 2.0, 25.0, 0.9);
-        let res = scene.resolve().unwrap();
+        let res = scene.resolve().unwrap().geometry();
         let r = (0..8)
             .map(|k| Vec2::new(0.5 + (k % 4) as f64, 0.6 + 1.5 * (k / 4) as f64))
             .collect();

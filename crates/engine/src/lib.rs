@@ -1,9 +1,11 @@
 //! The simulation engine: scenes, state, cells and the event loop.
 //!
-//! This crate owns the dynamics of a system of hard disks: it turns a
-//! [`Scene`] into a running system whose field, boundary and collision rule
-//! are type parameters (a scene without gravity flies straight lines, an
-//! elastic scene does no dissipation bookkeeping), advances it event by event
+//! This crate owns the dynamics of a system of hard disks: it checks a
+//! [`Scene`] once ([`Scene::resolve`]: every range, each error naming its
+//! key as data) into a [`ResolvedScene`], turns that into a running system
+//! whose field, boundary and collision rule are type parameters (a scene
+//! without gravity flies straight lines, an elastic scene does no
+//! dissipation bookkeeping), advances it event by event
 //! with delayed states, a cell grid periodic in x and one scheduled event per
 //! disk, keeps exact energy and momentum ledgers, and can audit itself and
 //! checkpoint its exact state for a bit-identical continuation. It composes
@@ -42,4 +44,4 @@ pub use scene::{
     StartKind, StartSpec, TopSpec,
 };
 pub use simulation::{Audit, Counters, Ledger, Limits, QueueCounts, Simulation, Stop};
-pub use validate::Resolved;
+pub use validate::{Resolved, ResolvedScene, ToResolved};

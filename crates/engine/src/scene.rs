@@ -2,7 +2,8 @@
 //!
 //! These types are what a scene file deserialises into (unknown keys are
 //! errors) and what `summary.json` records as the scene that was run.
-//! [`Scene::validate`] checks every range and names the offending key.
+//! [`Scene::resolve`] checks every range, naming the offending key, into
+//! the [`crate::ResolvedScene`] that the build functions run.
 
 use std::collections::BTreeMap;
 

@@ -1,7 +1,9 @@
 //! Range checks of a scene, and the quantities derived from it.
 
-use crate::SceneError;
+use std::borrow::Cow;
+
 use crate::scene::{BoxKind, FloorSpec, Scene, StartKind, TopSpec};
+use crate::{SceneError, SystemInfo};
 
 /// The geometry a scene resolves to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,10 +42,83 @@ pub(crate) const MAX_DISKS: usize = 1_000_000_000;
 /// of f64 resolution at the disk scale).
 pub(crate) const MAX_EXTENT: f64 = 1e9;
 
+/// A scene whose every range is checked, with the geometry it resolves to
+/// and the facts observers need: the value [`crate::build`],
+/// [`crate::build_from`] and [`crate::restore`] run. Only
+/// [`Scene::resolve`] makes one, so holding one means the checks passed,
+/// once, on exactly this scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedScene {
+    scene: Scene,
+    geometry: Resolved,
+    info: SystemInfo,
+}
+
+impl ResolvedScene {
+    /// The scene as checked.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The geometry it resolves to.
+    pub fn geometry(&self) -> Resolved {
+        self.geometry
+    }
+
+    /// The facts observers need, as the built system will report them
+    /// (so that observers can be made before it).
+    pub fn info(&self) -> SystemInfo {
+        self.info
+    }
+
+    /// The scene, giving up its checks.
+    pub fn into_scene(self) -> Scene {
+        self.scene
+    }
+}
+
+/// What the build functions take: a [`ResolvedScene`] as it is, or a
+/// [`Scene`], which they resolve first. Either way the scene is checked
+/// once, by [`Scene::resolve`].
+pub trait ToResolved {
+    /// The resolved scene, borrowed if it is one already.
+    fn to_resolved(&self) -> Result<Cow<'_, ResolvedScene>, SceneError>;
+}
+
+impl ToResolved for ResolvedScene {
+    fn to_resolved(&self) -> Result<Cow<'_, ResolvedScene>, SceneError> {
+        Ok(Cow::Borrowed(self))
+    }
+}
+
+impl ToResolved for Scene {
+    fn to_resolved(&self) -> Result<Cow<'_, ResolvedScene>, SceneError> {
+        self.resolve().map(Cow::Owned)
+    }
+}
+
 impl Scene {
     /// Checks every range and resolves the geometry, or names the first
-    /// offending key.
-    pub fn resolve(&self) -> Result<Resolved, SceneError> {
+    /// offending key: the one check of a scene.
+    pub fn resolve(&self) -> Result<ResolvedScene, SceneError> {
+        let geometry = self.geometry()?;
+        let info = SystemInfo {
+            n: geometry.n,
+            width: geometry.width,
+            height: geometry.height,
+            g: geometry.g,
+            diameter: 1.0,
+            mass: 1.0,
+            periodic_y: self.domain.kind == BoxKind::Periodic,
+        };
+        Ok(ResolvedScene {
+            scene: self.clone(),
+            geometry,
+            info,
+        })
+    }
+
+    fn geometry(&self) -> Result<Resolved, SceneError> {
         let b = &self.domain;
         let g = match &self.gravity {
             None => 0.0,

@@ -73,19 +73,19 @@ pub fn run_new(
     // Read the start state before touching the output folder: a bad state
     // file is bad input, and leaves nothing behind.
     let start = read_start(&loaded)?;
-    let observables = Observables::new(&loaded.file.observables, &loaded.info)
+    let observables = Observables::new(&loaded.file().observables, &loaded.info())
         .map_err(|e| input_at(e.key(), format!("{}: {e}", loaded.at("observables"))))?;
     monitor.note(&format!(
         "edisks {}: {} disks, {} -> {}",
         env!("CARGO_PKG_VERSION"),
-        loaded.resolved.n,
+        loaded.info().n,
         loaded.source.label,
         dir.display()
     ));
     let sim = match &start {
-        Start::Scene => edisks_engine::build(&loaded.scene, None, observables),
-        Start::State(ck, _) => edisks_engine::build(&loaded.scene, Some(ck), observables),
-        Start::Xyz(c, _) => edisks_engine::build_from(&loaded.scene, c, observables),
+        Start::Scene => edisks_engine::build(loaded.resolved(), None, observables),
+        Start::State(ck, _) => edisks_engine::build(loaded.resolved(), Some(ck), observables),
+        Start::Xyz(c, _) => edisks_engine::build_from(loaded.resolved(), c, observables),
     }
     .map_err(|e| engine_error(e, &loaded, start.label()))?;
     // Only now is the input known good: clear and claim the folder.
@@ -94,10 +94,10 @@ pub fn run_new(
     outdir::prepare_fresh(dir, opts.force)?;
     let driver = Driver {
         sim,
-        scene: loaded.file.clone(),
+        scene: loaded.file().clone(),
         scene_path: loaded.source.label.clone(),
         overrides: loaded.overrides.iter().map(|o| o.display()).collect(),
-        info: loaded.info,
+        info: loaded.info(),
         phase: Phase::Relax,
         production_start: None,
         wall_before: 0.0,
@@ -105,12 +105,12 @@ pub fn run_new(
         session_start: Instant::now(),
         checkpoint_seconds: opts
             .checkpoint_seconds
-            .or(loaded.file.run.checkpoint_seconds),
+            .or(loaded.file().scene.run.checkpoint_seconds),
         dir: dir.to_path_buf(),
         monitor,
         warned: false,
         trajectory: None,
-        goals: goals(&loaded.file),
+        goals: goals(loaded.file()),
         stopped_by: None,
         _lock: lock,
     };
@@ -129,7 +129,7 @@ pub fn run_idempotent(
     monitor: &mut dyn Monitor,
 ) -> Result<Outcome> {
     if let Some(done) = outdir::completed_scene(dir) {
-        if done == loaded.file {
+        if done == *loaded.file() {
             return Ok(Outcome::AlreadyComplete(dir.join(SUMMARY)));
         }
         // Another scene's finished run: its results are replaced.
@@ -138,7 +138,7 @@ pub fn run_idempotent(
     let checkpoint = dir.join(CHECKPOINT);
     if checkpoint.is_file() {
         let state = run_file::read_run(&checkpoint)?;
-        if state.scene != loaded.file {
+        if state.scene != *loaded.file() {
             return Err(input(format!(
                 "{}: holds an unfinished run of another scene or other overrides \
                  (from {}); refusing to mix them: use another --out, or pass \
@@ -175,10 +175,10 @@ impl Start {
 
 /// Reads the state or XYZ file `start.file` names (bad input, if bad).
 fn read_start(loaded: &LoadedScene) -> Result<Start> {
-    let file = loaded.file.start.file.clone().unwrap_or_default();
+    let file = loaded.file().scene.start.file.clone().unwrap_or_default();
     let label = format!("{}: start.file = \"{file}\"", loaded.at("start.file"));
     let path = loaded.folder().join(&file);
-    match loaded.file.start.kind {
+    match loaded.file().scene.start.kind {
         StartKind::State => Ok(Start::State(
             Box::new(run_file::read_state(&path, &label)?),
             label,
@@ -187,18 +187,18 @@ fn read_start(loaded: &LoadedScene) -> Result<Start> {
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| input(format!("{label}: cannot read {}: {e}", path.display())))?;
             let shown = path.display().to_string();
-            let frame = loaded.file.start.frame.unwrap_or(-1);
+            let frame = loaded.file().scene.start.frame.unwrap_or(-1);
             let f = read_xyz_frame(&text, &shown, frame)
                 .map_err(|e| input_at("start.file", format!("{label}: {e}")))?;
             if let Some(lx) = f.cell_x
-                && (lx - loaded.info.width).abs() > 1e-9 * loaded.info.width
+                && (lx - loaded.info().width).abs() > 1e-9 * loaded.info().width
             {
                 return Err(input_at(
                     "start.file",
                     format!(
                         "{label}: {shown}:{}: the cell is L_x = {lx}, the scene's box {}",
                         f.line + 1,
-                        loaded.info.width
+                        loaded.info().width
                     ),
                 ));
             }
@@ -240,7 +240,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         state.phase.name(),
         state.engine.time_origin + state.engine.local_time
     ));
-    let sim = edisks_engine::restore(&loaded.scene, &state.engine, state.observables)
+    let sim = edisks_engine::restore(loaded.resolved(), &state.engine, state.observables)
         .map_err(|e| engine_error(e, &loaded, Some((&label, "state"))))?;
     let trajectory = match (&state.scene.output.trajectory, state.trajectory) {
         (Some(spec), Some(mark)) => Some(Trajectory::resume(dir, spec, mark)?),
@@ -253,7 +253,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         scene: state.scene,
         scene_path: state.scene_path,
         overrides: state.overrides,
-        info: loaded.info,
+        info: loaded.info(),
         phase: state.phase,
         production_start: state.production_start,
         wall_before: state.wall_seconds,
@@ -272,6 +272,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
 /// `run.until` as (name, tolerance), in name order.
 fn goals(scene: &SceneFile) -> Vec<(String, Tolerance)> {
     scene
+        .scene
         .run
         .until
         .iter()
@@ -423,7 +424,7 @@ impl Driver<'_> {
     }
 
     fn relax_limits(&self) -> (u64, f64) {
-        let run = &self.scene.run;
+        let run = &self.scene.scene.run;
         let c = run
             .relax_collisions_per_particle
             .map_or(u64::MAX, |c| (c * self.n()).round() as u64);
@@ -431,7 +432,7 @@ impl Driver<'_> {
     }
 
     fn production_limits(&self) -> (u64, f64) {
-        let run = &self.scene.run;
+        let run = &self.scene.scene.run;
         let start = self.production_start.expect("production has a start");
         let c = run
             .production_collisions_per_particle
@@ -458,7 +459,7 @@ impl Driver<'_> {
         if self.goals.is_empty() {
             return false;
         }
-        let run = &self.scene.run;
+        let run = &self.scene.scene.run;
         let start = self.production_start.expect("production has a start");
         let collisions = self.sim.counters().collisions - start.counters.collisions;
         if run
@@ -498,7 +499,8 @@ impl Driver<'_> {
     fn begin_production(&mut self) -> Result<()> {
         let start = self.mark();
         self.production_start = Some(start);
-        self.sim.start_observing(self.scene.run.sample_interval);
+        self.sim
+            .start_observing(self.scene.scene.run.sample_interval);
         self.phase = Phase::Production;
         if let Some(spec) = &self.scene.output.trajectory {
             self.trajectory = Some(Trajectory::create(&self.dir, spec)?);

@@ -8,9 +8,10 @@
 //! checkpoint.json in a checksummed envelope.
 //!
 //! Guarantees: a scene is resolved and validated once, in [`load`] (or
-//! [`validate`] for one already typed), and a library user gets exactly the
-//! cli's checks; bad input is an [`InputError`] naming its key as data;
-//! every decision that shapes a trajectory is made at an exact event count
+//! [`validate`] for one already typed), by the engine's `Scene::resolve`,
+//! and the `ResolvedScene` it makes is the value the run builds from; a
+//! library user gets exactly the cli's checks; bad input is an
+//! [`InputError`] naming its key as data; every decision that shapes a trajectory is made at an exact event count
 //! or time, so a run continued from a checkpoint is bit for bit the run
 //! that was never stopped; files are written atomically.
 //!
@@ -52,5 +53,5 @@ pub use locate::Source;
 pub use monitor::{Monitor, Silent, Status, StopRequest};
 pub use overrides::Override;
 pub use run_file::Phase;
-pub use scene_file::{LoadedScene, OutputSpec, SceneFile, load, system_info, validate};
+pub use scene_file::{LoadedScene, OutputSpec, SceneFile, load, validate};
 pub use trajectory::{TrajectoryFormat, TrajectorySpec};

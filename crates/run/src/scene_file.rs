@@ -4,12 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use edisks_engine::{
-    BoxKind, BoxSpec, CollisionSpec, ErrorTarget, GravitySpec, Resolved, RunSpec, Scene,
-    SceneError, StartSpec, SystemInfo,
-};
+use std::sync::OnceLock;
+
+use edisks_engine::{ErrorTarget, ResolvedScene, Scene, SceneError, SystemInfo};
 use edisks_observables::{Observables as ObservablesSet, ObservablesSpec};
-use serde::{Deserialize, Serialize};
+use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
 use toml::{Table, Value};
 
 use crate::error::{Result, input, input_at};
@@ -17,32 +17,157 @@ use crate::locate::Source;
 use crate::overrides::Override;
 use crate::trajectory::TrajectorySpec;
 
-/// A scene file: the engine's scene sections plus the observables.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A scene file: the engine's [`Scene`], whose sections (`box`, `gravity`,
+/// `collisions`, `start`, `run`) sit at the top level of the file beside
+/// two of the run's own, `observables` and `output`.
+///
+/// Written as one flat table. Read by [`Deserialize`] below rather than
+/// `#[serde(flatten)]`: flatten buffers the engine's sections, which loses
+/// the key path of an error inside them (and with it the `file:line`) and
+/// cannot refuse unknown keys.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SceneFile {
-    /// The container and the disks.
-    #[serde(rename = "box")]
-    pub domain: BoxSpec,
-    /// The field; absent means none.
-    #[serde(default)]
-    pub gravity: Option<GravitySpec>,
-    /// Disk-disk collisions.
-    #[serde(default)]
-    pub collisions: CollisionSpec,
-    /// The initial state.
-    #[serde(default)]
-    pub start: StartSpec,
-    /// Lengths, sampling, seed.
-    #[serde(default)]
-    pub run: RunSpec,
+    /// The engine's part: box, gravity, collisions, start, run.
+    #[serde(flatten)]
+    pub scene: Scene,
     /// What to measure.
-    #[serde(default)]
     pub observables: ObservablesSpec,
     /// Files beyond the results: trajectories. Absent from summaries and
     /// checkpoints when empty, so runs without it write what they always did.
-    #[serde(default, skip_serializing_if = "OutputSpec::is_empty")]
+    #[serde(skip_serializing_if = "OutputSpec::is_empty")]
     pub output: OutputSpec,
+}
+
+/// The run's own sections, beside the engine's; both default when absent.
+const RUN_SECTIONS: [&str; 2] = ["observables", "output"];
+
+/// The top-level keys of a scene file: the engine's sections (as [`Scene`]
+/// names them), then the run's.
+fn sections() -> &'static [&'static str] {
+    static ALL: OnceLock<Vec<&'static str>> = OnceLock::new();
+    ALL.get_or_init(|| {
+        let mut all = struct_fields::<Scene>().to_vec();
+        all.extend(RUN_SECTIONS);
+        all
+    })
+}
+
+/// The field names a derived `Deserialize` expects, asked of the derive
+/// itself (it hands them to `deserialize_struct`), so that they are not
+/// written down twice.
+fn struct_fields<'de, T: Deserialize<'de>>() -> &'static [&'static str] {
+    #[derive(Debug)]
+    struct Asked(Option<&'static [&'static str]>);
+    impl std::fmt::Display for Asked {
+        fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("not a struct")
+        }
+    }
+    impl std::error::Error for Asked {}
+    impl de::Error for Asked {
+        fn custom<M: std::fmt::Display>(_: M) -> Self {
+            Asked(None)
+        }
+    }
+    struct Ask;
+    impl<'de> Deserializer<'de> for Ask {
+        type Error = Asked;
+        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Asked> {
+            Err(Asked(None))
+        }
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _: &'static str,
+            fields: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Asked> {
+            Err(Asked(Some(fields)))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
+            bytes byte_buf option unit unit_struct newtype_struct seq tuple
+            tuple_struct map enum identifier ignored_any
+        }
+    }
+    match T::deserialize(Ask) {
+        Err(Asked(Some(fields))) => fields,
+        _ => &[],
+    }
+}
+
+impl<'de> Deserialize<'de> for SceneFile {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = SceneFile;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("struct SceneFile")
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<SceneFile, A::Error> {
+                let mut keys = Sections {
+                    map,
+                    observables: None,
+                    output: None,
+                };
+                let scene = Scene::deserialize(de::value::MapAccessDeserializer::new(&mut keys))?;
+                Ok(SceneFile {
+                    scene,
+                    observables: keys.observables.unwrap_or_default(),
+                    output: keys.output.unwrap_or_default(),
+                })
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// The scene file's map as the engine's [`Scene`] sees it: the run's
+/// sections are taken out on the way (each read from the input's own map,
+/// so an error inside one keeps its key path, as do the engine's), and a
+/// key that is neither is refused naming every section.
+struct Sections<A> {
+    map: A,
+    observables: Option<ObservablesSpec>,
+    output: Option<OutputSpec>,
+}
+
+impl<'de, A: MapAccess<'de>> MapAccess<'de> for &mut Sections<A> {
+    type Error = A::Error;
+
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> std::result::Result<Option<K::Value>, A::Error> {
+        loop {
+            let Some(key) = self.map.next_key::<String>()? else {
+                return Ok(None);
+            };
+            match key.as_str() {
+                "observables" if self.observables.is_some() => {
+                    return Err(de::Error::duplicate_field("observables"));
+                }
+                "output" if self.output.is_some() => {
+                    return Err(de::Error::duplicate_field("output"));
+                }
+                "observables" => self.observables = Some(self.map.next_value()?),
+                "output" => self.output = Some(self.map.next_value()?),
+                k if !sections().contains(&k) => {
+                    return Err(de::Error::unknown_field(k, sections()));
+                }
+                _ => return seed.deserialize(key.into_deserializer()).map(Some),
+            }
+        }
+    }
+
+    fn next_value_seed<V: DeserializeSeed<'de>>(
+        &mut self,
+        seed: V,
+    ) -> std::result::Result<V::Value, A::Error> {
+        self.map.next_value_seed(seed)
+    }
 }
 
 /// `[output]`: what a run writes besides its results.
@@ -61,30 +186,13 @@ impl OutputSpec {
     }
 }
 
-impl SceneFile {
-    /// The engine's part.
-    pub fn scene(&self) -> Scene {
-        Scene {
-            domain: self.domain.clone(),
-            gravity: self.gravity.clone(),
-            collisions: self.collisions.clone(),
-            start: self.start.clone(),
-            run: self.run.clone(),
-        }
-    }
-}
-
 /// A scene file read, overridden and validated.
 #[derive(Clone, Debug)]
 pub struct LoadedScene {
     /// The scene as run (after overrides).
-    pub file: SceneFile,
-    /// Its engine part.
-    pub scene: Scene,
-    /// The geometry it resolves to.
-    pub resolved: Resolved,
-    /// The facts observers need, as the engine will report them.
-    pub info: SystemInfo,
+    file: SceneFile,
+    /// Its engine part as the engine checked it: what the run builds.
+    resolved: ResolvedScene,
     /// The source text, for pointing at lines.
     pub source: Source,
     /// The overrides applied.
@@ -94,6 +202,23 @@ pub struct LoadedScene {
 }
 
 impl LoadedScene {
+    /// The scene as run (after overrides).
+    pub fn file(&self) -> &SceneFile {
+        &self.file
+    }
+
+    /// Its engine part, resolved and checked once by the engine in
+    /// [`validate`]: the value the run's build takes (its scene is
+    /// `file().scene`).
+    pub fn resolved(&self) -> &ResolvedScene {
+        &self.resolved
+    }
+
+    /// The facts observers need, as the engine will report them.
+    pub fn info(&self) -> SystemInfo {
+        self.resolved.info()
+    }
+
     /// Where `key` came from: `file:line`, or the override that set it.
     pub fn at(&self, key: &str) -> String {
         locate(&self.source, &self.overrides, key)
@@ -105,20 +230,6 @@ impl LoadedScene {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default()
-    }
-}
-
-/// The engine's [`SystemInfo`] for a resolved scene (needed to make the
-/// observers before the system exists).
-pub fn system_info(scene: &Scene, r: &Resolved) -> SystemInfo {
-    SystemInfo {
-        n: r.n,
-        width: r.width,
-        height: r.height,
-        g: r.g,
-        diameter: 1.0,
-        mass: 1.0,
-        periodic_y: scene.domain.kind == BoxKind::Periodic,
     }
 }
 
@@ -168,12 +279,12 @@ pub fn validate(
     overrides: Vec<Override>,
     path: &Path,
 ) -> Result<LoadedScene> {
-    let scene = file.scene();
     let at = |key: &str| locate(&source, &overrides, key);
-    let resolved = scene
+    let resolved = file
+        .scene
         .resolve()
         .map_err(|e: SceneError| input_at(e.key(), format!("{}: {e}", at(e.key()))))?;
-    let run = &file.run;
+    let run = &file.scene.run;
     if run.production_collisions_per_particle.is_none() && run.production_time.is_none() {
         return Err(input_at(
             "run",
@@ -189,16 +300,14 @@ pub fn validate(
     {
         return Err(input_at(key, format!("{}: {msg}", at(key))));
     }
-    let info = system_info(&scene, &resolved);
+    let info = resolved.info();
     file.observables
         .validate(&info)
         .map_err(|e| input_at(e.key(), format!("{}: {e}", at(e.key()))))?;
     validate_until(&file, &info, &at)?;
     Ok(LoadedScene {
         file,
-        scene,
         resolved,
-        info,
         source,
         overrides,
         path: path.to_path_buf(),
@@ -208,7 +317,7 @@ pub fn validate(
 /// `run.until`: names the observables report with a blocked error,
 /// positive targets, and minimum lengths within the maximum.
 fn validate_until(file: &SceneFile, info: &SystemInfo, at: &dyn Fn(&str) -> String) -> Result<()> {
-    let run = &file.run;
+    let run = &file.scene.run;
     let mins = [
         (
             "run.until_min_collisions_per_particle",
@@ -413,10 +522,48 @@ mod tests {
     }
 
     #[test]
+    fn the_sections_are_the_engines_then_the_runs() {
+        assert_eq!(
+            sections(),
+            [
+                "box",
+                "gravity",
+                "collisions",
+                "start",
+                "run",
+                "observables",
+                "output"
+            ]
+        );
+    }
+
+    #[test]
+    fn a_scene_file_is_one_flat_table_in_json_as_in_toml() {
+        let text = format!("{GOOD}\n[output.trajectory]\ninterval = 2\n");
+        let file = load_text(&text, &[]).unwrap().file().clone();
+        let shown = serde_json::to_string(&file).unwrap();
+        let at = |key: &str| shown.find(&format!("\"{key}\":")).unwrap();
+        assert!(shown.starts_with("{\"box\":{"), "{shown}");
+        assert!(at("box") < at("gravity") && at("gravity") < at("collisions"));
+        assert!(at("collisions") < at("start") && at("start") < at("run"));
+        assert!(at("run") < at("observables") && at("observables") < at("output"));
+        let json: serde_json::Value = serde_json::from_str(&shown).unwrap();
+        let back: SceneFile = serde_json::from_value(json.clone()).unwrap();
+        assert_eq!(back, file);
+        let mut extra = json;
+        extra["bogus"] = 1.into();
+        let e = serde_json::from_value::<SceneFile>(extra).unwrap_err();
+        assert!(e.to_string().starts_with("unknown field `bogus`"), "{e}");
+        // Without [output] nothing of it is written (summaries unchanged).
+        let plain = serde_json::to_value(load_text(GOOD, &[]).unwrap().file()).unwrap();
+        assert!(plain.get("output").is_none(), "{plain}");
+    }
+
+    #[test]
     fn an_empty_output_table_was_refused_as_an_unknown_key() {
         let text = format!("{GOOD}\n[output]\n");
         let s = load_text(&text, &[]).unwrap();
-        assert!(s.file.output.is_empty());
+        assert!(s.file().output.is_empty());
         let e = msg(load_text(&text, &["output.trajectory.interval=0"]));
         assert!(
             e.contains("output.trajectory.interval = 0 is out of range"),
@@ -427,9 +574,12 @@ mod tests {
     #[test]
     fn a_good_scene_loads_and_overrides_apply() {
         let s = load_text(GOOD, &["gravity.lambda=50", "box.floor.rule=specular"]).unwrap();
-        assert_eq!(s.resolved.n, 20);
-        assert!((s.resolved.g - 0.02).abs() < 1e-15);
-        assert_eq!(s.file.domain.floor, edisks_engine::FloorSpec::Specular);
+        assert_eq!(s.resolved().geometry().n, 20);
+        assert!((s.resolved().geometry().g - 0.02).abs() < 1e-15);
+        assert_eq!(
+            s.file().scene.domain.floor,
+            edisks_engine::FloorSpec::Specular
+        );
     }
 
     #[test]
@@ -512,7 +662,7 @@ mod tests {
             "production_time = 10\nuntil = { a_max = 0.02, mu = { abs = 1e-4 } }",
         );
         let s = load_text(&text, &[]).unwrap();
-        let until = s.file.run.until.as_ref().unwrap();
+        let until = s.file().scene.run.until.as_ref().unwrap();
         assert_eq!(until["a_max"], ErrorTarget::Relative(0.02));
         assert_eq!(
             until["mu"],
@@ -529,10 +679,10 @@ mod tests {
             ],
         )
         .unwrap();
-        let t = s.file.run.until.as_ref().unwrap()["flatness_max"];
+        let t = s.file().scene.run.until.as_ref().unwrap()["flatness_max"];
         assert_eq!((t.rel(), t.abs()), (Some(0.01), Some(0.05)));
         // Without until nothing of it is written back (summaries unchanged).
-        let plain = toml::to_string(&load_text(GOOD, &[]).unwrap().file).unwrap();
+        let plain = toml::to_string(load_text(GOOD, &[]).unwrap().file()).unwrap();
         assert!(!plain.contains("until"), "{plain}");
     }
 

@@ -280,7 +280,7 @@ pub fn summarise(i: Inputs<'_>) -> Summary {
         // elastic disks K is the conserved energy.
         let k_total = match plain.get("kinetic_energy_per_disk") {
             Some((Some(k), _)) => Some(k * i.n as f64),
-            _ if i.g == 0.0 && i.scene.collisions.restitution == 1.0 => Some(i.audit.energy),
+            _ if i.g == 0.0 && i.scene.scene.collisions.restitution == 1.0 => Some(i.audit.energy),
             _ => None,
         };
         if let Some(k) = k_total.filter(|k| *k > 0.0) {
@@ -317,7 +317,7 @@ pub fn summarise(i: Inputs<'_>) -> Summary {
         },
         scene_file: i.scene_file.to_string(),
         overrides: i.overrides.to_vec(),
-        seed: i.scene.run.seed,
+        seed: i.scene.scene.run.seed,
         n: i.n,
         collisions,
         collisions_per_particle: collisions as f64 / i.n as f64,

@@ -49,8 +49,8 @@ fn sweep(out: &Path, lambdas: &[f64], collisions: u32) -> Result<Vec<(f64, Strin
         checkpoint_seconds: 60.0,
     };
     let base = edisks::run::load(&spec.scene, &spec.sets)?;
-    let seed = base.file.run.seed;
-    let (n, width) = (base.resolved.n, base.info.width);
+    let seed = base.file().scene.run.seed;
+    let (n, width) = (base.info().n, base.info().width);
     let plan = sweep_plan::points(&spec, seed);
     let manifest = Manifest::plan(&spec, out, seed, n, width, plan.clone())?;
     for entry in &manifest.points {
