@@ -9,9 +9,10 @@
 //! file; the checkpoint.json of earlier versions is still read).
 //!
 //! Guarantees: a scene is resolved and validated once, in [`load`] (or
-//! [`validate`] for one already typed), and a library user gets exactly the
-//! cli's checks; bad input is an [`InputError`] naming its key as data;
-//! every decision that shapes a trajectory is made at an exact event count
+//! [`validate`] for one already typed), by the engine's `Scene::resolve`,
+//! and the `ResolvedScene` it makes is the value the run builds from; a
+//! library user gets exactly the cli's checks; bad input is an
+//! [`InputError`] naming its key as data; every decision that shapes a trajectory is made at an exact event count
 //! or time, so a run continued from a checkpoint is bit for bit the run
 //! that was never stopped; files are written atomically, and the large ones
 //! (checkpoint, state, final.xyz) streamed, so that writing them costs no
@@ -56,5 +57,5 @@ pub use locate::Source;
 pub use monitor::{Monitor, Silent, Status, StopRequest};
 pub use overrides::Override;
 pub use run_file::Phase;
-pub use scene_file::{LoadedScene, OutputSpec, SceneFile, load, system_info, validate};
+pub use scene_file::{LoadedScene, OutputSpec, SceneFile, load, validate};
 pub use trajectory::{TrajectoryFormat, TrajectorySpec};
