@@ -387,8 +387,8 @@ mod tests {
             sets.push("collisions.tc=0.001".into());
         }
         let loaded = crate::load(&scene_path(), &sets).unwrap();
-        let obs = Observables::new(&loaded.file.observables, &loaded.info).unwrap();
-        let mut sim = edisks_engine::build(&loaded.scene, None, obs).unwrap();
+        let obs = Observables::new(&loaded.file().observables, &loaded.info()).unwrap();
+        let mut sim = edisks_engine::build(loaded.resolved(), None, obs).unwrap();
         sim.start_observing(0.05);
         let limits = Limits {
             max_events: 3000,
@@ -463,7 +463,7 @@ mod tests {
             program_version: "9.9.9",
             scene_path: "scenes/x.toml",
             overrides: &overrides,
-            scene: &loaded.file,
+            scene: loaded.file(),
             phase: Phase::Production,
             production_start: None,
             wall_seconds: 1.5,
