@@ -56,13 +56,13 @@ pub fn movie(a: MovieArgs) -> ExitCode {
     };
     match movie::movie(&a.run, &out, &opts) {
         Ok(m) => {
-            println!(
+            crate::say::say(&format!(
                 "{}: {} frames ({} per s); last frame in {}",
                 m.gif.display(),
                 m.frames,
                 opts.fps,
                 m.poster.display()
-            );
+            ));
             ExitCode::from(exit::EXIT_OK)
         }
         Err(e) => {

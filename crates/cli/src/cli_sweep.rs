@@ -178,7 +178,7 @@ pub fn pack(a: PackArgs) -> ExitCode {
 fn finish(r: anyhow::Result<String>) -> ExitCode {
     match r {
         Ok(line) => {
-            println!("{line}");
+            crate::say::say(&line);
             ExitCode::from(exit::EXIT_OK)
         }
         Err(e) => {

@@ -13,6 +13,7 @@ mod cli_movie;
 mod cli_sweep;
 mod exit;
 mod progress;
+mod say;
 mod signals;
 mod sweep;
 
@@ -111,13 +112,20 @@ fn main() -> ExitCode {
         Command::Movie(a) => return cli_movie::movie(a),
         Command::Completions { shell } => {
             let mut cmd = <Cli as clap::CommandFactory>::command();
-            clap_complete::generate(shell, &mut cmd, "edisks", &mut std::io::stdout());
+            // Into a buffer: clap_complete panics on a failed write.
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut cmd, "edisks", &mut script);
+            say::say_bytes(&script);
             return ExitCode::from(exit::EXIT_OK);
         }
         Command::Man => {
             let cmd = <Cli as clap::CommandFactory>::command();
-            return match clap_mangen::Man::new(cmd).render(&mut std::io::stdout()) {
-                Ok(()) => ExitCode::from(exit::EXIT_OK),
+            let mut page = Vec::new();
+            return match clap_mangen::Man::new(cmd).render(&mut page) {
+                Ok(()) => {
+                    say::say_bytes(&page);
+                    ExitCode::from(exit::EXIT_OK)
+                }
                 Err(e) => {
                     eprintln!("error: writing the man page: {e}");
                     ExitCode::from(exit::EXIT_RUNTIME)
@@ -128,15 +136,15 @@ fn main() -> ExitCode {
     let result = run(args);
     match result {
         Ok(Outcome::Complete(done)) => {
-            println!("{}", done.line);
+            say::say(&done.line);
             ExitCode::from(exit::EXIT_OK)
         }
         Ok(Outcome::Interrupted(stop)) => ExitCode::from(signals::exit_status(stop.code)),
         Ok(Outcome::AlreadyComplete(summary)) => {
-            println!(
+            say::say(&format!(
                 "{}: complete for this scene; nothing to run",
                 summary.display()
-            );
+            ));
             ExitCode::from(exit::EXIT_OK)
         }
         Err(e) => {

@@ -362,6 +362,32 @@ fn completions_and_the_man_page_come_from_the_argument_definitions() {
     );
 }
 
+#[test]
+fn output_into_a_closed_pipe_is_not_a_panic() {
+    // `edisks completions bash | head -1`, with the reader gone before the
+    // first write: println! and clap_complete used to panic on EPIPE.
+    let dir = scratch("closed-pipe");
+    for args in [
+        &["completions", "bash"][..],
+        &["man"][..],
+        &["--version"][..],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = edisks(&dir)
+            .args(args)
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .unwrap();
+        let err = stderr(&out);
+        if args[0] != "--version" {
+            assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+        }
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
 fn run_cmd(cwd: &Path, args: &[&str]) -> std::process::Output {
     edisks(cwd).args(args).output().unwrap()
 }
