@@ -3,7 +3,6 @@
 
 mod common;
 
-use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
 
 use common::*;
@@ -88,7 +87,7 @@ fn resume_after_sigkill_in_production_is_bit_identical() {
     let scene = write_scene(&dir, "long.toml", &long_scene());
     reference(&dir, &scene);
     let out = dir.join("killed");
-    let mut child = spawn(
+    let child = spawn(
         &dir,
         &[
             scene.to_str().unwrap(),
@@ -99,16 +98,7 @@ fn resume_after_sigkill_in_production_is_bit_identical() {
             "-q",
         ],
     );
-    wait_for("a production checkpoint", || {
-        checkpoint_phase(&out).as_deref() == Some("production")
-    });
-    send_signal(&child, "KILL");
-    let status = child.wait().unwrap();
-    assert_eq!(
-        status.signal(),
-        Some(9),
-        "the run ended before the kill: {status:?}"
-    );
+    kill_in_production(child, &out);
     assert!(!out.join("summary.json").exists());
     // Resume twice over (interrupting the continuation too).
     let before = std::fs::read(out.join("checkpoint.bin")).unwrap();

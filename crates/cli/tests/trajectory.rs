@@ -3,7 +3,6 @@
 
 mod common;
 
-use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
 
 use common::*;
@@ -106,7 +105,7 @@ fn a_trajectory_resumed_after_sigkill_has_every_frame_once() {
         &[scene.to_str().unwrap(), "--out", "reference", "-q"],
     ));
     let out = dir.join("killed");
-    let mut child = spawn(
+    let child = spawn(
         &dir,
         &[
             scene.to_str().unwrap(),
@@ -117,16 +116,7 @@ fn a_trajectory_resumed_after_sigkill_has_every_frame_once() {
             "-q",
         ],
     );
-    wait_for("a production checkpoint", || {
-        checkpoint_phase(&out).as_deref() == Some("production")
-    });
-    send_signal(&child, "KILL");
-    let status = child.wait().unwrap();
-    assert_eq!(
-        status.signal(),
-        Some(9),
-        "the run ended before the kill: {status:?}"
-    );
+    kill_in_production(child, &out);
     ok(&run(&dir, &["--resume", "killed", "-q"]));
     assert_same_results(&dir.join("reference"), &out);
     let frames = |d: &Path| xyz_times(&std::fs::read_to_string(d.join("trajectory.xyz")).unwrap());

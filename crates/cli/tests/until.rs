@@ -4,7 +4,6 @@
 
 mod common;
 
-use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 
 use common::*;
@@ -88,20 +87,11 @@ fn a_loose_target_stops_by_accuracy_and_resumes_to_the_same_stop() {
 
     // Killed in production, continued: the same stop, the same results.
     let out = dir.join("killed");
-    let mut child = spawn(
+    let child = spawn(
         &dir,
         &args(scene, "killed", &["--checkpoint-seconds", "0", "-q"]),
     );
-    wait_for("a production checkpoint", || {
-        checkpoint_phase(&out).as_deref() == Some("production")
-    });
-    send_signal(&child, "KILL");
-    let status = child.wait().unwrap();
-    assert_eq!(
-        status.signal(),
-        Some(9),
-        "the run ended before the kill: {status:?}"
-    );
+    kill_in_production(child, &out);
     let line = ok(&run(&dir, &["--resume", "killed", "-q"]));
     assert!(line.contains("(stopped by accuracy)"), "{line}");
     assert_same_results(&dir.join("reference"), &out);

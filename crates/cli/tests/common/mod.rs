@@ -123,6 +123,22 @@ pub fn checkpoint_phase(dir: &Path) -> Option<String> {
     Some(state.phase.name().to_string())
 }
 
+/// Waits for the run `child` writing into `out` to checkpoint in
+/// production, then SIGKILLs it and checks the kill, not its end, stopped it.
+pub fn kill_in_production(mut child: Child, out: &Path) {
+    use std::os::unix::process::ExitStatusExt;
+    wait_for("a production checkpoint", || {
+        checkpoint_phase(out).as_deref() == Some("production")
+    });
+    send_signal(&child, "KILL");
+    let status = child.wait().unwrap();
+    assert_eq!(
+        status.signal(),
+        Some(9),
+        "the run ended before the kill: {status:?}"
+    );
+}
+
 /// Replaces DIR/checkpoint.bin by the DIR/checkpoint.json an earlier
 /// version would have written for the same state.
 pub fn make_legacy_checkpoint(dir: &Path) {
