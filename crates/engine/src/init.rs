@@ -169,6 +169,11 @@ fn random(res: &Resolved, periodic: bool, rng: &mut Rng) -> Result<Vec<Vec2>, En
     let nx = (w.floor() as usize).max(1);
     let ny = ((h.max(1.0)).ceil() as usize).max(1);
     let (cw, ch) = (w / nx as f64, h.max(1.0) / ny as f64);
+    // Rows are ceil(h) to a height h, so they may be lower than a diameter
+    // (columns, floor(w), never are): look as many rows away as a diameter
+    // spans. Only placements that would overlap are refused in addition, so
+    // every start that was valid before is drawn the same.
+    let reach_y = (1.0 / ch).ceil() as i64;
     let mut grid: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
     let mut r: Vec<Vec2> = Vec::with_capacity(res.n);
     let max_attempts = 1000 * res.n + 10_000;
@@ -189,7 +194,7 @@ fn random(res: &Resolved, periodic: bool, rng: &mut Rng) -> Result<Vec<Vec2>, En
         let cx = ((p.x / cw) as usize).min(nx - 1);
         let cy = (((p.y - y_lo) / ch) as usize).min(ny - 1);
         let mut ok = true;
-        'check: for dy in -1i64..=1 {
+        'check: for dy in -reach_y..=reach_y {
             let y = cy as i64 + dy;
             let y = if periodic {
                 y.rem_euclid(ny as i64)
