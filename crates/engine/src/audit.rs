@@ -59,8 +59,13 @@ pub(crate) fn audit<F: Field, B: Boundary, C: CollisionRule, O: Observer>(
     let g_impulse = -(n as f64) * s.field.g() * (s.origin + t);
     let px = l.initial_momentum[0] + l.wall_impulse[0];
     let py = l.initial_momentum[1] + l.wall_impulse[1] + g_impulse;
+    // Momentum's rounding errors pile up at the size of the speeds the run
+    // has had, not of those it has now: a cooled gas keeps the error of its
+    // hot start. sqrt(2 n E) bounds the sum of |v| at any energy E
+    // (Cauchy-Schwarz), so the energy ledger's largest term gives the scale.
     let mut p_scale: f64 = (0..n).map(|i| s.disks.d[i].v.norm()).sum::<f64>();
     p_scale = p_scale
+        .max((2.0 * n as f64 * scale).sqrt())
         .max(l.wall_impulse[0].abs() + l.wall_impulse[1].abs())
         .max(g_impulse.abs())
         .max(f64::MIN_POSITIVE);

@@ -246,13 +246,6 @@ fn build_or_reject(scene: &Scene) -> Result<Box<dyn Simulation<()>>, TestCaseErr
     match build(scene, None, ()) {
         Ok(sim) => Ok(sim),
         Err(EngineError::Placement(m)) => Err(TestCaseError::reject(m)),
-        // A known bug of the random start (see the ignored
-        // `random_starts_never_overlap`): build's own audit refuses it.
-        Err(EngineError::State(m))
-            if scene.start.kind == StartKind::Random && m.contains("initial state overlaps") =>
-        {
-            Err(TestCaseError::reject(m))
-        }
         Err(e) => Err(TestCaseError::fail(format!("valid scene refused: {e}"))),
     }
 }
@@ -1080,22 +1073,21 @@ fn the_checks_catch_a_corrupted_state() {
     assert!(fails(check_sound(sim.as_ref(), &column, speeds0)));
 }
 
-// ------------------------------------------------------------- known issues
+// ------------------------------------------------- faults found and fixed
 
-// Each of these fails today; they are ignored, and the properties above
-// step around them (see `build_or_reject` and `collision_cap`).
+// Each of these failed until session 11 (they were kept, ignored, as the
+// record of a known fault); the properties above no longer step around the
+// random start's fault in `build_or_reject`.
 
-/// The audit's momentum ledger error divides |P - P(0) - impulses| by the
+/// The audit's momentum ledger error divided |P - P(0) - impulses| by the
 /// current speeds (and impulses) only. A dissipative periodic box cools by
 /// many decades in a few thousand events while P keeps the round-off of its
 /// start (the zero mean of the initial velocities) and of its early
-/// collisions, so the figure grows without bound although P is conserved
-/// to round-off of the initial speeds (checked in
-/// `random_small_scenes_never_overlap_and_close_their_ledgers`). Ignored:
-/// the expectation is that a closed ledger reads as closed; the audit (not
-/// this test) would need the start's speeds or momentum in its scale.
+/// collisions, so the figure grew without bound although P is conserved
+/// to round-off of the initial speeds. The audit now also scales it by
+/// sqrt(2 N E) of the energy ledger's largest term, a bound of the speeds
+/// the run has had.
 #[test]
-#[ignore = "audit.rs scales the momentum error by the current speeds only"]
 fn the_audit_s_momentum_error_stays_small_in_a_cooled_box() {
     let mut scene = Scene::periodic_box(3, 2.3, 2.3);
     scene.collisions.restitution = 0.5;
@@ -1122,18 +1114,17 @@ fn the_audit_s_momentum_error_stays_small_in_a_cooled_box() {
 proptest! {
     #![proptest_config(config(256, 0x5eed_0003))]
 
-    /// A random start never overlaps. It does: `init.rs` checks a new disk
+    /// A random start never overlaps. It did: `init.rs` checked a new disk
     /// against the 3 x 3 cells around its own, but makes `ceil(h)` rows of
     /// cells over a height `h`, each less than a diameter high, so a disk
-    /// two rows away can lie closer than 1 unchecked (`floor(h)` rows
-    /// would keep them at least 1 high; columns use `floor(w)`). `build`'s
-    /// own audit then refuses the valid scene ("the initial state
-    /// overlaps"). Cases found: a column 11.9657 wide of 16 disks (bed
+    /// two rows away could lie closer than 1 unchecked, and `build`'s
+    /// own audit then refused the valid scene ("the initial state
+    /// overlaps"). It now looks as many rows away as a diameter spans.
+    /// Cases found: a column 11.9657 wide of 16 disks (bed
     /// height 3.0009: 4 rows of 0.75), Lambda 1, seed 6182028118252619264,
     /// closest pair 0.9719; a periodic 7.8898 x 6.0354 box of 24 disks (7
     /// rows of 0.862), seed 1079559001847056233, closest pair 0.9904.
     #[test]
-    #[ignore = "init.rs: random placement uses cells lower than a diameter"]
     fn random_starts_never_overlap(
         scene in small_scene().prop_map(|mut s| {
             s.start.kind = StartKind::Random;
@@ -1147,20 +1138,21 @@ proptest! {
     }
 }
 
-/// A freely cooling box never overlaps, however cold. It does once the
-/// relative speeds fall below about 1.5e-154: their squares (`dv . dv`,
-/// the cross product squared) in the contact kernel of geometry are then
-/// subnormal and lose their digits, the predicted contacts go wrong and
-/// the pair overlaps. Minimal case found (from the main property): a
+/// A freely cooling box never overlaps, however cold. It did once the
+/// relative speeds fell below about 1.5e-154: their squares (`dv . dv`,
+/// the cross product squared) in the contact kernel of geometry were then
+/// subnormal and lost their digits, the predicted contacts went wrong and
+/// the pair overlapped. The kernel now scales a slow pair's `dv` by 2^600
+/// (exact) first; geometry's `a_slowed_pair_touches_exactly_as_much_later`
+/// guards the kernel itself. Minimal case found (from the main property): a
 /// periodic 2.05 x 3.3511 box of 2 disks, r = 0.5, lattice start, seed
 /// 1125363770752591139, re-basing every 1: after 4175 events (913
-/// collisions, t = 1.4e157, |v| = 1.7e-157) the closest pair is at
+/// collisions, t = 1.4e157, |v| = 1.7e-157) the closest pair was at
 /// 1 - 9e-12, after 4215 at 1 - 3e-9, after 4333 at 0.47. Physically
-/// meaningless (the box has cooled by 10^314 in energy) but the engine
-/// runs on without a word. The main properties keep inelastic scenes
+/// meaningless (the box has cooled by 10^314 in energy), but an engine
+/// must not overlap silently. The main properties keep inelastic scenes
 /// without an energy input well above this (see `collision_cap`).
 #[test]
-#[ignore = "geometry: the contact kernel underflows below relative speeds of 1e-154"]
 fn a_box_cooled_below_1e_154_never_overlaps() {
     let mut scene = Scene::periodic_box(2, 2.05, 3.351111054801872);
     scene.collisions.restitution = 0.5;
