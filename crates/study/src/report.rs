@@ -75,6 +75,12 @@ pub fn report(dir: &Path, opts: &ReportOptions) -> Result<String> {
             f.save(&figure_dir(dir, opts), !opts.no_svg)?;
             figs.push(f);
         }
+        if opts.no_svg {
+            // The report links an SVG only where one was written.
+            for f in &mut figs {
+                f.vector = false;
+            }
+        }
     }
     if let Some(md) = &opts.markdown {
         let text = crate::markdown::report(
