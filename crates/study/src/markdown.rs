@@ -1235,6 +1235,32 @@ fn c_rule_at_size(sz: &SweepData, main: &SweepData, main_ph: &Phases) -> String 
     )
 }
 
+/// The Λs at which the main sweep's C(R) still falls at its L_x/2 (its
+/// minimum in the last 5 % of the range) while the size sweep's turns
+/// inside its own: there the narrow box cuts the negative lobe off.
+fn cut_by_the_box(sz: &SweepData, main: &SweepData) -> String {
+    let at_edge = |d: &SweepData, l: f64| {
+        let m = at(d, l, Key::VxCorrArgminOverHalf).mean;
+        m.is_finite().then_some(m >= 0.95)
+    };
+    let cut: Vec<String> = sz
+        .groups
+        .iter()
+        .filter(|g| at_edge(main, g.lambda) == Some(true) && at_edge(sz, g.lambda) == Some(false))
+        .map(|g| format!("{:.1}", g.lambda))
+        .collect();
+    if cut.is_empty() {
+        return "At no Λ of both does the narrow box's minimum lie at its edge while the wide box's lies inside.".into();
+    }
+    format!(
+        "At Λ = {} the minimum lies at the narrow box's edge (within 5 % of L_x/2 = {:.0}) but inside the wide box (L_x/2 = {:.0}): the negative lobe is as wide as the narrow box allows, so what the rule reads as GTP there at N_w = {:.0} is a pattern the box cuts off.",
+        cut.join(", "),
+        main.width() / 2.0,
+        sz.width() / 2.0,
+        main.width()
+    )
+}
+
 /// |a - b| in units of their combined error.
 fn apart(a: Merged, b: Merged) -> f64 {
     (a.mean - b.mean).abs() / a.error.hypot(b.error)
@@ -1249,6 +1275,18 @@ fn one_size(o: &mut String, x: &Inputs, sz: &SweepData) {
         &format!("fig17-hole-pattern-{w:.0}"),
         &format!("holes {w:.0}"),
     );
+    if has_c_rule(sz) {
+        x.image(
+            o,
+            &format!("fig10-correlation-{w:.0}"),
+            &format!("C(R) at N_w = {w0:.0} and {w:.0}"),
+        );
+        let _ = writeln!(
+            o,
+            "*Ours, not in the paper:* C_vxvx(R) at N_w = {w:.0} beside N_w = {w0:.0} at the same Λ, the curves the C(R) rule reads (the positions of their minima against each box's L_x/2 are in the Λ_LG section above). {}\n",
+            cut_by_the_box(sz, data)
+        );
+    }
     let (relax, prod, _) = run_params(sz);
     let f4 = at(sz, lfp, Key::FlatnessMax);
     // The paper's number at N_w = 400 only; other sizes are compared

@@ -1,7 +1,9 @@
 //! The size study (Sec. IV.A): Fig. 16, the v_x PDF at Lambda = 250 for
 //! N_w = 200 and each larger size with the paper's fits (beta = 0.85 and
 //! 0.82) and its inset (flatness against p for both beta), and Fig. 17,
-//! the hole patterns of each larger size (the paper's at N_w = 400).
+//! the hole patterns of each larger size (the paper's at N_w = 400), and
+//! (ours, not in the paper) C_vxvx(R) of each larger size beside N_w =
+//! 200's, where the C(R) rule reads the phases differently.
 
 use edisks_observables::TwoComponent;
 
@@ -99,6 +101,7 @@ pub fn size_figures(main: &SweepData, sizes: &[SweepData]) -> Vec<Figure> {
         });
     }
     for size in sizes {
+        out.extend(correlation_across_sizes(main, size));
         out.extend(hole_figure(
             size,
             &format!("fig17-hole-pattern-{:.0}", size.width()),
@@ -133,4 +136,64 @@ fn flatness_inset(first_colour: usize) -> XyPanel {
         series,
         ..XyPanel::default()
     }
+}
+
+/// C_vxvx(R)/C(0) at H_Amax of a size sweep beside the main sweep's, one
+/// panel per Λ the size sweep measured it at (none: no figure). The C(R)
+/// rule reads the phase from where the minimum lies against L_x/2, so the
+/// two boxes' curves side by side show why its reading moves with N_w.
+pub fn correlation_across_sizes(main: &SweepData, size: &SweepData) -> Option<Figure> {
+    let curve = |d: &SweepData, l: f64| {
+        let t = Table::read_opt(&d.at_lambda(l)?.first().dir.join("vx_correlation.csv"))?;
+        let (r, c, e) = (t.col("R")?, t.col("C_normalised")?, t.col("C_err")?);
+        let c0 = t.col("C")?.first().copied()?;
+        Some((r, c, e, c0))
+    };
+    let widths = [main.width(), size.width()];
+    let mut panels = Vec::new();
+    for g in &size.groups {
+        let mut s = Vec::new();
+        for (k, d) in [main, size].into_iter().enumerate() {
+            let Some((r, c, e, c0)) = curve(d, g.lambda) else {
+                continue;
+            };
+            // Errors at every 8th R (every 16th in the wider box), as Fig. 10.
+            let bars: Vec<(f64, f64, f64)> = (1..r.len())
+                .step_by(8 << k)
+                .map(|i| (r[i], c[i], e[i] / c0))
+                .collect();
+            let pts: Vec<(f64, f64)> = r.into_iter().zip(c).skip(1).collect();
+            s.push(Series::xy(
+                format!("N_w = {:.0} (L_x/2 = {:.0})", widths[k], widths[k] / 2.0),
+                Kind::Line,
+                k,
+                &pts,
+            ));
+            s.push(Series::new("", Kind::Points, k, bars));
+        }
+        // Only where both boxes measured it.
+        if s.len() < 4 {
+            continue;
+        }
+        s.push(Series::xy(
+            "",
+            Kind::Reference,
+            7,
+            &[(0.0, 0.0), (size.width() / 2.0, 0.0)],
+        ));
+        panels.push(Panel::Xy(XyPanel {
+            title: format!("Λ = {:.1}: C_vxvx(R) at H_Amax", g.lambda),
+            x_label: "R (d)".into(),
+            y_label: "C_vxvx(R) / C_vxvx(0)".into(),
+            series: s,
+            ..XyPanel::default()
+        }));
+    }
+    (!panels.is_empty()).then(|| Figure {
+        name: format!("fig10-correlation-{:.0}", size.width()),
+        panels,
+        columns: 3,
+        panel_size: (700, 520),
+        vector: true,
+    })
 }
