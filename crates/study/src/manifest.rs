@@ -273,6 +273,8 @@ pub const SLURM: &str = "sweep.slurm";
 /// continues interrupted ones; `edisks report DIR` merges whatever
 /// finished. SIGINT two minutes before the time limit makes a run write
 /// its checkpoint and stop cleanly (`exec`: the run is the batch shell).
+/// A re-queued task's log is appended to, not truncated: its sessions stay
+/// on record in one file.
 pub fn write_slurm(m: &Manifest, sweep_dir: &Path) -> Result<()> {
     let n = m.points.len();
     let dir = sweep_dir.display();
@@ -292,6 +294,7 @@ pub fn write_slurm(m: &Manifest, sweep_dir: &Path) -> Result<()> {
          #SBATCH --ntasks=1\n\
          #SBATCH --cpus-per-task=1\n\
          #SBATCH --output={dir}/points/slurm-%A_%a.log\n\
+         #SBATCH --open-mode=append\n\
          #SBATCH --signal=B:INT@120\n\
          set -euo pipefail\n\
          cd {cwd}\n\
