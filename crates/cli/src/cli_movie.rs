@@ -13,8 +13,9 @@ use crate::exit;
 pub struct MovieArgs {
     /// A run folder holding trajectory.xyz (a scene with [output.trajectory]).
     run: PathBuf,
-    /// The GIF to write [default: RUN/movie.gif]; its last frame goes to the
-    /// same name with .png.
+    /// The movie to write [default: RUN/movie.gif]: a name ending in .mp4
+    /// writes an MP4 (H.264, needs ffmpeg on PATH), any other a GIF; its
+    /// last frame goes to the same name with .png.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// The disks' colour: speed, vx or height.
@@ -58,7 +59,7 @@ pub fn movie(a: MovieArgs) -> ExitCode {
         Ok(m) => {
             crate::say::say(&format!(
                 "{}: {} frames ({} per s); last frame in {}",
-                m.gif.display(),
+                m.file.display(),
                 m.frames,
                 opts.fps,
                 m.poster.display()

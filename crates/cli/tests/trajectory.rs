@@ -169,3 +169,70 @@ fn a_movie_has_one_gif_frame_per_trajectory_frame() {
     assert_eq!(r.status.code(), Some(2));
     assert!(stderr(&r).contains("no trajectory: run the scene with [output.trajectory]"));
 }
+
+/// Whether `program -version` runs: the program is on PATH.
+fn on_path(program: &str) -> bool {
+    std::process::Command::new(program)
+        .arg("-version")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+#[test]
+fn a_movie_named_mp4_is_an_h264_mp4_and_without_ffmpeg_is_refused() {
+    let dir = scratch("movie-mp4");
+    let traj = write_scene(&dir, "m.toml", &with_trajectory(SMALL, "extxyz", true));
+    ok(&run(&dir, &[traj.to_str().unwrap(), "--out", "m", "-q"]));
+    let frames = xyz_times(&std::fs::read_to_string(dir.join("m/trajectory.xyz")).unwrap()).len();
+    // No ffmpeg on PATH (an empty folder is all of it): bad input, said
+    // so, and no movie written.
+    let empty = dir.join("empty-path");
+    std::fs::create_dir_all(&empty).unwrap();
+    let r = edisks(&dir)
+        .args(["movie", "m", "--out", "m/no.mp4"])
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("an MP4 needs ffmpeg on PATH, and there is none"),
+        "{}",
+        stderr(&r)
+    );
+    assert!(!dir.join("m/no.mp4").exists());
+    if !on_path("ffmpeg") || !on_path("ffprobe") {
+        // Written past the harness's capture, so a skip shows in the log.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED the MP4 half of a_movie_named_mp4_...: ffmpeg or ffprobe is not on \
+             PATH (apt-get install ffmpeg)"
+        );
+        return;
+    }
+    let line = ok(&edisks(&dir)
+        .args(["movie", "m", "--out", "m/movie.mp4", "--size", "401x301"])
+        .output()
+        .unwrap());
+    assert!(line.contains(&format!("{frames} frames")), "{line}");
+    let mp4 = std::fs::read(dir.join("m/movie.mp4")).unwrap();
+    assert_eq!(&mp4[4..8], b"ftyp", "not an MP4");
+    assert!(dir.join("m/movie.png").is_file());
+    // ffprobe counts the frames and reads the codec and size (odd sizes
+    // padded to even ones, as yuv420p needs).
+    let probe = std::process::Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args([
+            "-show_entries",
+            "stream=codec_name,width,height,nb_read_frames",
+        ])
+        .args(["-of", "csv=p=0"])
+        .arg(dir.join("m/movie.mp4"))
+        .output()
+        .unwrap();
+    assert!(probe.status.success(), "{}", stderr(&probe));
+    let got = String::from_utf8_lossy(&probe.stdout).trim().to_string();
+    assert_eq!(got, format!("h264,402,302,{frames}"));
+}

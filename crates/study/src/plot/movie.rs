@@ -1,11 +1,19 @@
-//! Movies of a run: its trajectory.xyz as an animated GIF (and a PNG of
-//! its last frame), disks to scale and coloured by a chosen quantity, the
-//! gas above the bed in a strip of its own, the time on every frame.
+//! Movies of a run: its trajectory.xyz as an animated GIF or an MP4 (and
+//! a PNG of its last frame), disks to scale and coloured by a chosen
+//! quantity, the gas above the bed in a strip of its own, the time on every
+//! frame.
+//!
+//! An MP4 (an output name ending in `.mp4`) is H.264 by ffmpeg, which must
+//! be on PATH: the frames are drawn into an RGB buffer and piped to it raw,
+//! so no frame files are written. Without ffmpeg it is refused as bad input
+//! before anything is drawn.
 //!
 //! The colour scale is fixed over the whole movie (not per frame), so a
 //! colour means the same speed, v_x or height throughout.
 
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
 
 use edisks_run::configuration::{XyzFrame, read_xyz_frames};
 use plotters::prelude::*;
@@ -51,7 +59,7 @@ pub struct MovieOptions {
     pub colour: Colour,
     /// Every how many frames of the trajectory one is drawn.
     pub every: usize,
-    /// Frames per second of the GIF.
+    /// Frames per second of the movie.
     pub fps: u32,
     /// Pixels, width and height.
     pub size: (u32, u32),
@@ -71,17 +79,26 @@ impl Default for MovieOptions {
 /// What was written.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Movie {
-    /// The GIF.
-    pub gif: PathBuf,
+    /// The movie (GIF, or MP4 for a name ending in `.mp4`).
+    pub file: PathBuf,
     /// Its last frame as a PNG.
     pub poster: PathBuf,
     /// Frames drawn.
     pub frames: usize,
 }
 
-/// Renders `run_dir`/trajectory.xyz to `gif` (and `gif` with `.png` for
-/// its last frame).
-pub fn movie(run_dir: &Path, gif: &Path, opts: &MovieOptions) -> Result<Movie> {
+/// Whether `out` names an MP4 (by its extension, in any case).
+pub fn is_mp4(out: &Path) -> bool {
+    out.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mp4"))
+}
+
+/// The program that encodes MP4s.
+const FFMPEG: &str = "ffmpeg";
+
+/// Renders `run_dir`/trajectory.xyz to `out`, an MP4 if its name ends in
+/// `.mp4` and a GIF otherwise (and `out` with `.png` for its last frame).
+pub fn movie(run_dir: &Path, out: &Path, opts: &MovieOptions) -> Result<Movie> {
     let path = run_dir.join(edisks_run::trajectory::TRAJECTORY_XYZ);
     if !path.is_file() {
         return Err(input(format!(
@@ -103,17 +120,20 @@ pub fn movie(run_dir: &Path, gif: &Path, opts: &MovieOptions) -> Result<Movie> {
         .ok_or_else(|| input(format!("{label}: no Lattice: the box width is unknown")))?;
     let scale = Scale::of(&frames, opts.colour);
     style::init();
-    let delay = 1000 / opts.fps.max(1);
-    let root = BitMapBackend::gif(gif, opts.size, delay)
-        .map_err(pe)?
-        .into_drawing_area();
-    for f in &frames {
-        root.fill(&WHITE).map_err(pe)?;
-        panel(f, width, &scale, opts.colour).draw(&root)?;
-        root.present().map_err(pe)?;
+    if is_mp4(out) {
+        mp4(&frames, width, &scale, out, opts)?;
+    } else {
+        let delay = 1000 / opts.fps.max(1);
+        let root = BitMapBackend::gif(out, opts.size, delay)
+            .map_err(pe)?
+            .into_drawing_area();
+        for f in &frames {
+            root.fill(&WHITE).map_err(pe)?;
+            panel(f, width, &scale, opts.colour).draw(&root)?;
+            root.present().map_err(pe)?;
+        }
     }
-    drop(root);
-    let poster = gif.with_extension("png");
+    let poster = out.with_extension("png");
     if let Some(last) = frames.last() {
         let root = BitMapBackend::new(&poster, opts.size).into_drawing_area();
         root.fill(&WHITE).map_err(pe)?;
@@ -121,10 +141,91 @@ pub fn movie(run_dir: &Path, gif: &Path, opts: &MovieOptions) -> Result<Movie> {
         root.present().map_err(pe)?;
     }
     Ok(Movie {
-        gif: gif.to_path_buf(),
+        file: out.to_path_buf(),
         poster,
         frames: frames.len(),
     })
+}
+
+/// Draws `frames` into one RGB buffer each and pipes them, raw, to ffmpeg,
+/// which writes `out` as H.264 (yuv420p, the pixels padded to even sizes
+/// as it needs, for players that read nothing else).
+fn mp4(
+    frames: &[XyzFrame],
+    width: f64,
+    scale: &Scale,
+    out: &Path,
+    opts: &MovieOptions,
+) -> Result<()> {
+    let (w, h) = opts.size;
+    let mut child = Command::new(FFMPEG)
+        .args(["-hide_banner", "-nostdin", "-loglevel", "error", "-y"])
+        .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
+        .args([
+            "-s",
+            &format!("{w}x{h}"),
+            "-r",
+            &opts.fps.max(1).to_string(),
+        ])
+        .args(["-i", "pipe:0", "-an"])
+        .args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white"])
+        .args([
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-movflags",
+            "+faststart",
+        ])
+        .arg(out)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => input(format!(
+                "{}: an MP4 needs {FFMPEG} on PATH, and there is none (Debian: \
+                 apt-get install ffmpeg); or name a .gif",
+                out.display()
+            )),
+            _ => StudyError::io(format!("starting {FFMPEG} for {}", out.display()), e),
+        })?;
+    // Its messages are read as they come: a full pipe would stall it.
+    let mut err = child.stderr.take().expect("stderr is piped");
+    let messages = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = err.read_to_string(&mut s);
+        s
+    });
+    let mut stdin = child.stdin.take().expect("stdin is piped");
+    let mut buf = vec![0u8; w as usize * h as usize * 3];
+    let mut written = Ok(());
+    for f in frames {
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            root.fill(&WHITE).map_err(pe)?;
+            panel(f, width, scale, opts.colour).draw(&root)?;
+            root.present().map_err(pe)?;
+        }
+        // A write that fails means ffmpeg stopped: its own words say why.
+        written = stdin.write_all(&buf);
+        if written.is_err() {
+            break;
+        }
+    }
+    drop(stdin);
+    let status = child
+        .wait()
+        .map_err(|e| StudyError::io(format!("waiting for {FFMPEG}"), e))?;
+    let said = messages.join().unwrap_or_default();
+    if !status.success() || written.is_err() {
+        return Err(StudyError::Draw(format!(
+            "{FFMPEG} could not write {} ({status}): {}",
+            out.display(),
+            said.trim()
+        )));
+    }
+    Ok(())
 }
 
 /// The colour scale of the whole movie.
