@@ -262,7 +262,7 @@ impl Shared {
             "  {} {} ({})",
             if resume { "resume" } else { "start " },
             e.point.name,
-            e.point.overrides.last().map_or("", String::as_str)
+            point_label(&m, &e)
         ));
         let code = self.wait(&mut child)?;
         std::fs::remove_file(folder.join(PID_FILE)).ok();
@@ -311,6 +311,22 @@ impl Shared {
             eprintln!("{s}");
         }
     }
+}
+
+/// A point as its progress lines show it: every swept parameter with its
+/// value, then its replica and seed, e.g. `gravity.g=0.004, replica 0,
+/// seed 123`.
+fn point_label(m: &Manifest, e: &Entry) -> String {
+    let mut parts: Vec<String> = m
+        .sweep
+        .axes
+        .iter()
+        .zip(e.point.value.values())
+        .map(|(a, v)| format!("{}={}", a.param, v.override_text()))
+        .collect();
+    parts.push(format!("replica {}", e.point.replica));
+    parts.push(format!("seed {}", e.point.seed));
+    parts.join(", ")
 }
 
 /// SIGINT through kill(1): no unsafe, no libc.

@@ -641,8 +641,16 @@ fn a_grid_with_a_string_parameter_runs_reports_and_skips_finished_points() {
         "--grid",
         "gravity.lambda=25,50",
     ];
-    ok(&edisks_cmd(&dir, &args).output().unwrap());
+    let first = edisks_cmd(&dir, &args).output().unwrap();
+    ok(&first);
     let out = dir.join("g");
+    // Each point's progress lines show its values of every parameter.
+    let seed2 = manifest(&out)["points"][2]["seed"].clone();
+    let want = format!(
+        "start  002-rulespecular-lambda25.0-r0 (box.floor.rule=specular, \
+         gravity.lambda=25.0, replica 0, seed {seed2})"
+    );
+    assert!(stderr(&first).contains(&want), "{}", stderr(&first));
     let names: Vec<String> = manifest(&out)["points"]
         .as_array()
         .unwrap()
