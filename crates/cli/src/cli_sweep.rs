@@ -146,12 +146,15 @@ pub struct PackArgs {
     #[arg(long, value_name = "MB", default_value_t = 1.5)]
     max_mb: f64,
     /// Comma-separated values of the swept parameter whose points keep
-    /// every table (e.g. the figures' panels).
+    /// every table (e.g. the figures' panels); in a grid, the points where
+    /// any parameter has one of them.
     #[arg(long, value_name = "LIST")]
     full_at: Option<String>,
     /// A table kept whatever its size (repeatable): NAME at every point, or
-    /// NAME@v1,v2 at replica 0 of those values; `*` matches any text, e.g.
-    /// --keep holes_pattern.csv --keep 'displacement_t*.csv@0.04,0.004'.
+    /// NAME@v1,v2 at replica 0 of those values (of any parameter, in a
+    /// grid), or NAME@KEY=v1,v2 of parameter KEY (or its last part, e.g.
+    /// lambda); `*` matches any text, e.g. --keep holes_pattern.csv --keep
+    /// 'displacement_t*.csv@0.04,0.004' --keep 'surface_*@lambda=250'.
     #[arg(long, value_name = "FILE")]
     keep: Vec<String>,
 }

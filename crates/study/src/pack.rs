@@ -10,8 +10,10 @@
 //! (the surface pattern and its spectrum, 5120 samples of 200 columns) is
 //! kept only at the values given by `--full-at` (the paper's figure
 //! panels) or where a `--keep` rule names it (`NAME`, or `NAME@v1,v2`: at
-//! those values of the swept parameter only, replica 0; `*` in NAME
-//! matches any text), and listed in DEST/pack.json elsewhere: the summary
+//! those values of the swept parameter only, replica 0, and in a grid at
+//! the points where any parameter has one of them, or `NAME@KEY=v1,v2`
+//! where parameter KEY has; `*` in NAME matches any text), and listed in
+//! DEST/pack.json elsewhere: the summary
 //! keeps its scalars. Never copied: checkpoints, state files and snapshots
 //! (`final.xyz`), which a report does not read. Points not finished are
 //! left out; packing again adds the points finished since, and a point
@@ -28,6 +30,7 @@ use edisks_run::envelope::write_atomic;
 use crate::error::{Result, StudyError, input};
 use crate::manifest::Manifest;
 use crate::sweep_plan::same;
+use crate::sweep_spec::SweepValue;
 
 /// Tables above this many bytes are compressed.
 pub const COMPRESS_ABOVE: u64 = 64 * 1024;
@@ -47,8 +50,19 @@ pub struct PackOptions {
     pub keep: Vec<String>,
 }
 
-/// Whether a rule of `keep` keeps `file` at the point of `value`, `replica`.
-fn kept(keep: &[String], file: &str, value: f64, replica: u32) -> bool {
+/// Whether a rule of `keep` keeps `file` at the point whose values (one
+/// per axis of the sweep, whose parameters are `params`) are `values`, of
+/// replica `replica`. A rule's `@` list matches a point when one of its
+/// values is the point's value of any parameter (of a grid: any of its
+/// axes), or, as `@KEY=v1,v2`, of the parameter KEY (the full key, or its
+/// last part: `lambda`).
+fn kept(
+    keep: &[String],
+    file: &str,
+    params: &[String],
+    values: &[SweepValue],
+    replica: u32,
+) -> bool {
     keep.iter().any(|rule| {
         let (name, at) = match rule.split_once('@') {
             Some((n, v)) => (n, Some(v)),
@@ -62,15 +76,35 @@ fn kept(keep: &[String], file: &str, value: f64, replica: u32) -> bool {
             }
             None => file == name,
         };
-        matches
-            && at.is_none_or(|list| {
-                replica == 0
-                    && list
-                        .split(',')
-                        .filter_map(|v| v.trim().parse::<f64>().ok())
-                        .any(|v| same(v, value))
-            })
+        matches && at.is_none_or(|list| replica == 0 && at_values(list, params, values))
     })
+}
+
+/// Whether the list `v1,v2` (or `KEY=v1,v2`) names a value of the point.
+fn at_values(list: &str, params: &[String], values: &[SweepValue]) -> bool {
+    let (key, list) = match list.split_once('=') {
+        Some((k, l)) => (Some(k.trim()), l),
+        None => (None, list),
+    };
+    let wanted: Vec<SweepValue> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|v| !v.is_empty())
+        .map(SweepValue::parse_item)
+        .collect();
+    params.iter().zip(values).any(|(p, v)| {
+        key.is_none_or(|k| p == k || p.rsplit('.').next() == Some(k))
+            && wanted.iter().any(|w| w.same(v))
+    })
+}
+
+/// Whether a point of `values` is one of `full_at`: a number there equals
+/// its value of some parameter (of a grid, of any axis).
+fn full_at(full_at: &[f64], values: &[SweepValue]) -> bool {
+    values
+        .iter()
+        .filter_map(SweepValue::as_f64)
+        .any(|x| full_at.iter().any(|&v| same(v, x)))
 }
 
 /// DEST/pack.json: what was left out, by point, and when each point's
@@ -108,6 +142,12 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
         dropped: Vec::new(),
         finished_at: finished_times(dest),
     };
+    let params: Vec<String> = manifest
+        .sweep
+        .axes
+        .iter()
+        .map(|a| a.param.clone())
+        .collect();
     let (mut packed, mut already, mut unfinished) = (0, 0, 0);
     for e in &manifest.points {
         let from = Manifest::point_dir(sweep, e);
@@ -120,10 +160,8 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
             already += 1;
             continue;
         }
-        let full = opts
-            .full_at
-            .iter()
-            .any(|&v| same(v, e.point.value.number()));
+        let values = e.point.value.values();
+        let full = full_at(&opts.full_at, values);
         std::fs::create_dir_all(&to)
             .map_err(|e| StudyError::io(format!("creating {}", to.display()), e))?;
         for file in tables(&from)? {
@@ -135,7 +173,7 @@ pub fn pack(sweep: &Path, dest: &Path, opts: &PackOptions) -> Result<String> {
                 continue;
             }
             let gz = gzip(&bytes)?;
-            let keep = full || kept(&opts.keep, &file, e.point.value.number(), e.point.replica);
+            let keep = full || kept(&opts.keep, &file, &params, values, e.point.replica);
             if gz.len() as u64 > opts.max_bytes && !keep {
                 record.dropped.push(Dropped {
                     point: e.dir.clone(),
@@ -294,15 +332,51 @@ mod tests {
             "holes_pattern.csv".to_string(),
             "displacement_t*.csv@0.04,0.004".to_string(),
         ];
-        assert!(kept(&keep, "holes_pattern.csv", 0.01, 1));
-        assert!(kept(&keep, "displacement_t100.csv", 0.004, 0));
+        let g = ["gravity.g".to_string()];
+        let at = |x: f64| [SweepValue::Number(x)];
+        assert!(kept(&keep, "holes_pattern.csv", &g, &at(0.01), 1));
+        assert!(kept(&keep, "displacement_t100.csv", &g, &at(0.004), 0));
         assert!(
-            !kept(&keep, "displacement_t100.csv", 0.004, 1),
+            !kept(&keep, "displacement_t100.csv", &g, &at(0.004), 1),
             "replica 0 only"
         );
-        assert!(!kept(&keep, "displacement_t100.csv", 0.01, 0));
-        assert!(!kept(&keep, "surface_pattern.csv", 0.04, 0));
-        assert!(!kept(&keep, "displacement_t.cs", 0.04, 0));
+        assert!(!kept(&keep, "displacement_t100.csv", &g, &at(0.01), 0));
+        assert!(!kept(&keep, "surface_pattern.csv", &g, &at(0.04), 0));
+        assert!(!kept(&keep, "displacement_t.cs", &g, &at(0.04), 0));
+    }
+
+    #[test]
+    fn keep_rules_and_full_at_match_grid_points_by_any_or_a_named_axis() {
+        let params = ["box.floor.rule".to_string(), "gravity.lambda".to_string()];
+        let point = |rule: &str, lambda: f64| {
+            [
+                SweepValue::Text(rule.to_string()),
+                SweepValue::Number(lambda),
+            ]
+        };
+        let any = ["s.csv@250".to_string()];
+        assert!(kept(&any, "s.csv", &params, &point("thermal", 250.0), 0));
+        assert!(!kept(&any, "s.csv", &params, &point("thermal", 25.0), 0));
+        let text = ["s.csv@specular".to_string()];
+        assert!(kept(&text, "s.csv", &params, &point("specular", 25.0), 0));
+        assert!(!kept(&text, "s.csv", &params, &point("thermal", 25.0), 0));
+        // By key, full or its last part; another axis's value does not match.
+        for rule in ["s.csv@lambda=25,250", "s.csv@gravity.lambda=25,250"] {
+            let keep = [rule.to_string()];
+            assert!(kept(&keep, "s.csv", &params, &point("thermal", 25.0), 0));
+            assert!(!kept(&keep, "s.csv", &params, &point("thermal", 50.0), 0));
+        }
+        let wrong_axis = ["s.csv@rule=250".to_string()];
+        assert!(!kept(
+            &wrong_axis,
+            "s.csv",
+            &params,
+            &point("thermal", 250.0),
+            0
+        ));
+        assert!(full_at(&[250.0], &point("thermal", 250.0)));
+        assert!(!full_at(&[250.0], &point("thermal", 25.0)));
+        assert!(!full_at(&[], &point("thermal", 25.0)));
     }
 
     #[test]
