@@ -1,7 +1,9 @@
 //! The stop rule by accuracy (a scene's `run.until`): an estimate is done
 //! when its block-average error is within the error asked of it AND its
-//! blocking has reached a plateau ([`BlockedError::plateau`]), since an
-//! error still growing with the block size is only a lower bound.
+//! blocking has reached a plateau ([`BlockedError::plateau`]: read from at
+//! least 32 blocks, `STOP_MIN_BLOCKS`, flat over every
+//! larger block size down to the run's halves), since an error still
+//! growing with the block size is only a lower bound.
 //!
 //! The rule is a pure function of the accumulated sums. When to ask is the
 //! caller's: at fixed points of the simulated run (never on the wall
@@ -236,6 +238,68 @@ mod tests {
         // The test is only worth something if the error alone was fooled
         // (35 of the 40 seeds here).
         assert!(fooled_error * 4 > seeds * 3, "{fooled_error} of {seeds}");
+    }
+
+    #[test]
+    fn a_slow_component_beyond_the_first_blocks_does_not_stop_early() {
+        // Unit white noise plus a slow AR(1) component of unit variance
+        // and phi = 0.98 (correlation time ~ 1/(1 - phi) = 50 samples),
+        // about a mean of 0: statistical inefficiency
+        // 1 + (1 + phi)/(1 - phi) = 100, so the true error of the mean of n
+        // samples is 10/sqrt(n) and the absolute target 0.1 needs
+        // n = 10000. At the first checks the noise dominates the first
+        // levels and the slow part shows only in the levels with few
+        // blocks. Without the 32-block minimum and the few-block (halves)
+        // test of `BlockedError::plateau` the same 200 seeds give: 4 stops
+        // with a true error above twice the target, a mean true error at
+        // the stop of 1.17 targets, coverage 63.0%; with them: 0, 0.83,
+        // 67.5%. (A component slower than the run, invisible in every
+        // level, is beyond any test on the run's own data; there the
+        // minimum length is the guard, as for the random walk below.)
+        let (phi, target): (f64, f64) = (0.98, 0.1);
+        let t = Tolerance {
+            rel: None,
+            abs: Some(target),
+        };
+        let seeds = 200;
+        let (mut covered, mut early, mut ratios) = (0, 0, Vec::new());
+        for seed in 0..seeds {
+            let mut r = rng(9000 + seed as u64);
+            let mut slow = gaussian(&mut r);
+            let innovation = (1.0 - phi * phi).sqrt();
+            let next = || {
+                slow = phi * slow + innovation * gaussian(&mut r);
+                slow + gaussian(&mut r)
+            };
+            let (stop, v, _) = run_until(next, t, 1024, 0, 1 << 20);
+            let n = stop.expect("the true error at the maximum is 0.01, far below 0.1");
+            if v.value.abs() <= v.error {
+                covered += 1;
+            }
+            let ratio = (100.0 / n as f64).sqrt() / target;
+            if ratio > 2.0 {
+                early += 1;
+            }
+            ratios.push(ratio);
+        }
+        let coverage = covered as f64 / seeds as f64;
+        let mean_ratio = ratios.iter().sum::<f64>() / seeds as f64;
+        let worst = ratios.iter().cloned().fold(0.0, f64::max);
+        eprintln!(
+            "slow component: coverage {coverage:.3}, true error at the stop / target: \
+             mean {mean_ratio:.3}, worst {worst:.3}, {early} of {seeds} above 2"
+        );
+        assert_eq!(
+            early, 0,
+            "stops at less than a quarter of the length needed"
+        );
+        assert!(mean_ratio <= 1.05, "mean ratio {mean_ratio}");
+        let p = 0.6827;
+        let sd = binomial_sd(p, seeds);
+        assert!(
+            (coverage - p).abs() < 3.0 * sd,
+            "coverage {coverage} vs {p} +- {sd}"
+        );
     }
 
     #[test]

@@ -43,6 +43,22 @@ pub const PLATEAU_MIN_BLOCKS: u64 = 8;
 /// which only delays a stop by a check or so.
 pub const PLATEAU_Z: f64 = 2.0;
 
+/// Fewest blocks the chosen level needs before its error may end a run
+/// ([`BlockedError::plateau`]). Thirty-two: the error is then uncertain by
+/// at most 1/sqrt(62) = 13%, and the two doublings above it (16 and 8
+/// blocks) take part in the plateau test. With the block-size rule
+/// (`B^3 > 2 n s^2`, `s = (e_B / e_1)^2` the statistical inefficiency) it
+/// also asks `n >= 32 B`, that is `n >= 256 s`: a run of at least about 500
+/// integrated correlation times as the run itself measures them.
+pub const STOP_MIN_BLOCKS: u64 = 32;
+
+/// The few-block test: the largest ratio `e_m / e` allowed at a level with
+/// `m` blocks (index `m - 2`, `m = 2..8`), the square root of the 99%
+/// quantile of chi^2 with `m - 1` degrees of freedom over `m - 1`. At two
+/// blocks it is the halves test: the two halves' means may differ by at
+/// most 2.58 of their combined standard errors.
+const FEW_BLOCKS_RATIO: [f64; 6] = [2.576, 2.146, 1.945, 1.822, 1.737, 1.674];
+
 /// The error of one blocked mean with what the blocking says of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BlockedError {
@@ -52,9 +68,12 @@ pub struct BlockedError {
     pub block_size: u64,
     /// True if the block-size rule was met ([`Blocking::converged`]).
     pub rule_met: bool,
-    /// True if, besides, no larger block size with at least
+    /// True if, besides, the chosen level has at least
+    /// [`STOP_MIN_BLOCKS`] blocks, no larger block size with at least
     /// [`PLATEAU_MIN_BLOCKS`] blocks has an error above it by more than
-    /// [`PLATEAU_Z`] standard errors of an error: it has stopped growing.
+    /// [`PLATEAU_Z`] standard errors of an error, and none with 2 to 7
+    /// blocks above its 99% chi^2 bound (the halves test): the error has
+    /// stopped growing over the whole run.
     pub plateau: bool,
 }
 
@@ -62,12 +81,22 @@ pub struct BlockedError {
 /// still growing: e_m <= e (1 + Z / sqrt(2 (blocks_m - 1))). The noise is
 /// scaled from the chosen error `e`, not from e_m, so that growth does not
 /// widen its own threshold.
+///
+/// Besides: the chosen level has at least [`STOP_MIN_BLOCKS`] blocks (an
+/// error read from fewer is too noisy, and leaves too few doublings above
+/// it to see growth), and the levels with 2 to 7 blocks (the run's own
+/// halves, thirds, ...) stay below [`FEW_BLOCKS_RATIO`]: a correlation
+/// longer than an eighth of the run shows only there.
 fn plateau_beyond(levels: &[LevelError], chosen: usize) -> bool {
     let e = levels[chosen].error;
-    levels[chosen + 1..]
-        .iter()
-        .filter(|l| l.blocks >= PLATEAU_MIN_BLOCKS)
-        .all(|l| l.error <= e * (1.0 + PLATEAU_Z / (2.0 * (l.blocks as f64 - 1.0)).sqrt()))
+    levels[chosen].blocks >= STOP_MIN_BLOCKS
+        && levels[chosen + 1..].iter().all(|l| {
+            if l.blocks >= PLATEAU_MIN_BLOCKS {
+                l.error <= e * (1.0 + PLATEAU_Z / (2.0 * (l.blocks as f64 - 1.0)).sqrt())
+            } else {
+                l.blocks < 2 || l.error <= e * FEW_BLOCKS_RATIO[l.blocks as usize - 2]
+            }
+        })
 }
 
 /// Running block sums of a `k`-component series at every block size `2^l`.
@@ -543,6 +572,56 @@ mod tests {
             b.push(&[1.0, 2.0, 3.0]);
             assert_eq!(a, b);
         }
+    }
+
+    /// Levels of a flat error 1 from `chosen_blocks` blocks at block size
+    /// 1 up, halving the block count at each doubling, down to 2 blocks.
+    fn flat_levels(chosen_blocks: u64) -> Vec<LevelError> {
+        let mut out = Vec::new();
+        let (mut blocks, mut size) = (chosen_blocks, 1);
+        while blocks >= 2 {
+            out.push(LevelError {
+                block_size: size,
+                blocks,
+                error: 1.0,
+                error_of_error: 1.0 / (2.0 * (blocks as f64 - 1.0)).sqrt(),
+            });
+            blocks /= 2;
+            size *= 2;
+        }
+        out
+    }
+
+    #[test]
+    fn plateau_needs_enough_blocks_and_flat_few_block_levels() {
+        // A flat curve from 64 blocks is a plateau; from 16 it is not (the
+        // error from 16 blocks is uncertain by 18% and only one doubling
+        // with 8 blocks is left above it).
+        assert!(plateau_beyond(&flat_levels(64), 0));
+        assert!(plateau_beyond(&flat_levels(STOP_MIN_BLOCKS), 0));
+        assert!(!plateau_beyond(&flat_levels(STOP_MIN_BLOCKS / 2), 0));
+        // The few-block levels (here 4 and 2 blocks) are tested at their
+        // chi^2 bounds: 1.945 at 4 blocks, 2.576 at 2 (the halves).
+        for (blocks, bound) in [(4u64, 1.945), (2, 2.576)] {
+            let mut levels = flat_levels(64);
+            let l = levels.iter_mut().find(|l| l.blocks == blocks).unwrap();
+            l.error = 0.99 * bound;
+            assert!(
+                plateau_beyond(&levels, 0),
+                "{blocks} blocks below the bound"
+            );
+            let l = levels.iter_mut().find(|l| l.blocks == blocks).unwrap();
+            l.error = 1.01 * bound;
+            assert!(
+                !plateau_beyond(&levels, 0),
+                "{blocks} blocks above the bound"
+            );
+        }
+        // The many-block levels keep their 2-sigma test: 1 + 2/sqrt(2*15)
+        // = 1.365 at 16 blocks.
+        let mut levels = flat_levels(64);
+        levels[2].error = 1.4;
+        assert!(!plateau_beyond(&levels, 0));
     }
 
     #[test]
