@@ -370,6 +370,9 @@ impl<T: Copy> CalendarQueue<T> {
             self.load_cursor_bucket();
         }
         self.tuning.cost += steps;
+        self.stats.bucket_steps += steps;
+        // Every entry is where it belongs here, so a rebuild may run.
+        self.check_cost();
         true
     }
 }

@@ -15,6 +15,9 @@ pub struct CalendarStats {
     pub retunes: u64,
     /// Pops that found nothing in a whole year and searched directly.
     pub direct_searches: u64,
+    /// Buckets the cursor has stepped to one at a time (not by a direct
+    /// search), in all: mostly empty ones stepped over.
+    pub bucket_steps: u64,
     /// Work units per operation over the last re-tuning window: about one
     /// per entry moved or bucket stepped over, plus heap depths.
     pub cost_per_op: f64,

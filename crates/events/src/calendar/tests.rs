@@ -420,3 +420,44 @@ fn prefetch_walker_restarts_after_a_clear_moves_time_back() {
         "the walker stayed {lead} buckets ahead of the cursor after the clear"
     );
 }
+
+#[test]
+fn a_dense_front_cluster_does_not_stall_a_large_queue() {
+    // At N = 1e7 on a lattice, thousands of disks sat a rounding error from
+    // a cell wall: their crossings, 1e-12 apart at the front, set the width,
+    // and the year that followed held a handful of the bulk's entries, so
+    // each pop stepped over tens of thousands of empty buckets until the
+    // re-tuning window of 2e7 operations ended: a stall. Scaled down here:
+    // 2000 near-ties, then 2e5 entries spread over [0, 2).
+    let n = 200_000u32;
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut q = CalendarQueue::new();
+    for i in 0..2000u32 {
+        q.push(1e-9 + f64::from(i) * 4.8e-12, i);
+    }
+    for i in 0..n {
+        q.push(2.0 * uniform(), i);
+    }
+    let mut last = f64::NEG_INFINITY;
+    for ops in 1..=u64::from(2 * n) {
+        let (t, i) = q.pop().unwrap();
+        assert!(t >= last, "popped out of order");
+        last = t;
+        q.push(t + 2.0 * uniform(), i);
+        // A re-tune may wait for up to four work units per operation of a
+        // window (2 per entry); beyond that, steps mean a stall.
+        let steps = q.stats().bucket_steps;
+        assert!(
+            steps <= 8 * u64::from(n) + 4 * ops,
+            "{steps} buckets stepped over in {ops} pops: {:?}",
+            q.stats()
+        );
+    }
+    q.check();
+}

@@ -55,6 +55,17 @@ impl<T: Copy> CalendarQueue<T> {
         }
     }
 
+    /// Re-tunes at once when the window's work already exceeds what its
+    /// check would allow. Stepping over empty buckets can cost up to a year
+    /// of buckets per pop, and at 1e7 entries a window is 2e7 operations:
+    /// waiting for its end was a stall (docs/perf.md, "Large N end to end").
+    #[inline]
+    pub(super) fn check_cost(&mut self) {
+        if self.tuning.cost > RETUNE_COST * self.tuning.window {
+            self.check_tuning();
+        }
+    }
+
     /// Rebuilds with a fresh width if the last window's operations were
     /// expensive; backs off while that does not help.
     #[cold]

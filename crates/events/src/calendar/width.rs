@@ -13,6 +13,14 @@ pub(super) const COVER: f64 = 0.99;
 const MIN_SEPARATIONS: f64 = 1.0;
 const MAX_SEPARATIONS: f64 = 64.0;
 
+/// The width is at least this fraction of the spread width (the year
+/// spanning the cover), however dense the front: a cluster of near-ties at
+/// the front (at N = 1e7 on a lattice, disks a rounding error from a cell
+/// wall, all crossing within 1e-12) once gave a separation 1e6 times below
+/// the bulk's, a year that held a handful of entries, and pops that stepped
+/// over millions of empty buckets each.
+const MIN_SPREAD_FRACTION: f64 = 1.0 / 64.0;
+
 /// Widths are kept in a range whose reciprocal is finite and non-zero.
 const MIN_WIDTH: f64 = 1e-290;
 const MAX_WIDTH: f64 = 1e290;
@@ -40,12 +48,15 @@ pub(super) fn separation(front: &[f64]) -> Option<f64> {
 
 /// The width for `buckets` buckets: the year spans `cover` (the time from
 /// the earliest entry to the [`COVER`] quantile), bounded by the typical
-/// front separation of `front`. `None` keeps the old width (all times
+/// front separation of `front`, and never below [`MIN_SPREAD_FRACTION`] of
+/// the spread. `None` keeps the old width (all times
 /// equal).
 pub(super) fn choose_width(front: &[f64], cover: f64, buckets: usize) -> Option<f64> {
     let spread = Some(cover / buckets as f64).filter(|c| c.is_finite() && *c > 0.0);
     let width = match (separation(front), spread) {
-        (Some(s), Some(c)) => c.clamp(MIN_SEPARATIONS * s, MAX_SEPARATIONS * s),
+        (Some(s), Some(c)) => c
+            .clamp(MIN_SEPARATIONS * s, MAX_SEPARATIONS * s)
+            .max(MIN_SPREAD_FRACTION * c),
         (Some(s), None) => MAX_SEPARATIONS * s,
         (None, Some(c)) => c,
         (None, None) => return None,
@@ -85,7 +96,11 @@ mod tests {
         let front: Vec<f64> = (0..25).map(f64::from).collect();
         assert_eq!(choose_width(&front, 200.0, 100), Some(2.0));
         assert_eq!(choose_width(&front, 10.0, 100), Some(MIN_SEPARATIONS));
-        assert_eq!(choose_width(&front, 1e9, 100), Some(MAX_SEPARATIONS));
+        assert_eq!(
+            choose_width(&front, 1e9, 100),
+            Some(1e7 * MIN_SPREAD_FRACTION)
+        );
+        assert_eq!(choose_width(&front, 6400.0, 100), Some(MAX_SEPARATIONS));
         assert_eq!(choose_width(&[3.0, 3.0], 50.0, 10), Some(5.0));
         assert_eq!(choose_width(&[3.0, 3.0], 0.0, 10), None);
         let w = choose_width(&[0.0, 1e-320], 1e-320, 1 << 20).unwrap();
