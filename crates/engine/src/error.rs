@@ -70,7 +70,32 @@ pub enum EngineError {
         /// The last colliding pair.
         b: u32,
     },
+    /// The gas has cooled below what double precision resolves: a pair
+    /// collided at a normal speed under [`SLOWEST_COLLISION`], and slower
+    /// pairs' contact times (which square their relative velocity) would
+    /// underflow and be wrong.
+    #[error(
+        "the gas has cooled below what double precision resolves at t = {time}: disks {a} and {b} collided \
+         at a normal speed of {normal_speed:e} (the contact times of pairs below about 1e-154 underflow); \
+         stop the run earlier or give the scene an energy input"
+    )]
+    BelowPrecision {
+        /// Simulated time.
+        time: f64,
+        /// The collision's normal speed (< 0: approaching).
+        normal_speed: f64,
+        /// The colliding pair.
+        a: u32,
+        /// The colliding pair.
+        b: u32,
+    },
     /// A value became non-finite or disks overlap (a bug: please report).
     #[error("integrity check failed: {0}")]
     Integrity(String),
 }
+
+/// The slowest collision the engine goes on after (|normal speed|, in
+/// sqrt(kT_w/m) or the scene's unit): 2^-465, about 1.3e-140, fourteen
+/// decades above the relative speeds at which geometry's contact kernel
+/// underflows (|dv| ~ 1.5e-154, where dv . dv turns subnormal).
+pub const SLOWEST_COLLISION: f64 = f64::from_bits((1023 - 465) << 52);

@@ -36,7 +36,7 @@ mod validate;
 
 pub use build::{build, build_from, restore};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint, DiskState, SampleClock};
-pub use error::{EngineError, SceneError};
+pub use error::{EngineError, SLOWEST_COLLISION, SceneError};
 pub use init::Configuration;
 pub use observer::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
 pub use scene::{

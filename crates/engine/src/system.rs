@@ -49,6 +49,9 @@ pub(crate) struct System<F: Field, B: Boundary, C: CollisionRule, O: Observer> {
     pub restitution: f64,
     pub collapse_window_time: f64,
     pub last_pair: (u32, u32),
+    /// Set by a collision below [`crate::error::SLOWEST_COLLISION`]; the
+    /// loop returns it after that event.
+    pub below_precision: Option<EngineError>,
     scratch_r: Vec<Vec2>,
     scratch_v: Vec<Vec2>,
     scratch_img: Vec<i64>,
@@ -105,6 +108,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             restitution,
             collapse_window_time: 0.0,
             last_pair: (NONE, NONE),
+            below_precision: None,
             scratch_r: Vec::new(),
             scratch_v: Vec::new(),
             scratch_img: Vec::new(),
@@ -193,6 +197,12 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                         self.check_collapse()?;
                     }
                     if self.now >= self.next_rebase {
+                        // A collision below the precision floor brings this
+                        // branch forward (`next_rebase = -inf`): no test of
+                        // its own on every event.
+                        if let Some(e) = self.below_precision.take() {
+                            return Err(e);
+                        }
                         self.rebase();
                     }
                 }
@@ -229,6 +239,9 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         self.sched.invalidate(b);
         self.last_pair = (a, b);
         if vn < 0.0 {
+            if vn > -crate::error::SLOWEST_COLLISION {
+                self.stop_below_precision(vn, a, b);
+            }
             let (r, tc_elastic) = self.rule.restitution(a, b, t);
             let dv = n * (0.5 * (1.0 + r) * vn);
             let va2 = va - dv;
@@ -377,6 +390,19 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
         self.next_rebase = self.rebase_interval;
         self.counters.rebases += 1;
         self.rebuild();
+    }
+
+    /// Records the error and brings the loop's rebase test forward, so
+    /// the run stops after this event.
+    #[cold]
+    fn stop_below_precision(&mut self, vn: f64, a: u32, b: u32) {
+        self.below_precision = Some(EngineError::BelowPrecision {
+            time: self.origin + self.now,
+            normal_speed: vn,
+            a,
+            b,
+        });
+        self.next_rebase = f64::NEG_INFINITY;
     }
 
     fn check_collapse(&mut self) -> Result<(), EngineError> {

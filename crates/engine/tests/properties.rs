@@ -14,7 +14,8 @@ use std::f64::consts::PI;
 
 use edisks_engine::{
     BoxKind, BoxSpec, Checkpoint, CollisionSpec, EngineError, FloorSpec, GravitySpec, Limits,
-    RunSpec, Scene, Simulation, StartKind, StartSpec, Stop, TopSpec, build, restore,
+    RunSpec, SLOWEST_COLLISION, Scene, Simulation, StartKind, StartSpec, Stop, TopSpec, build,
+    restore,
 };
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -1138,29 +1139,31 @@ proptest! {
     }
 }
 
-/// A freely cooling box never overlaps, however cold. It did once the
-/// relative speeds fell below about 1.5e-154: their squares (`dv . dv`,
-/// the cross product squared) in the contact kernel of geometry were then
-/// subnormal and lost their digits, the predicted contacts went wrong and
-/// the pair overlapped. The kernel now scales a slow pair's `dv` by 2^600
-/// (exact) first; geometry's `a_slowed_pair_touches_exactly_as_much_later`
-/// guards the kernel itself. Minimal case found (from the main property): a
-/// periodic 2.05 x 3.3511 box of 2 disks, r = 0.5, lattice start, seed
-/// 1125363770752591139, re-basing every 1: after 4175 events (913
-/// collisions, t = 1.4e157, |v| = 1.7e-157) the closest pair was at
-/// 1 - 9e-12, after 4215 at 1 - 3e-9, after 4333 at 0.47. Physically
-/// meaningless (the box has cooled by 10^314 in energy), but an engine
-/// must not overlap silently. The main properties keep inelastic scenes
-/// without an energy input well above this (see `collision_cap`).
+/// A freely cooling box never overlaps, however cold: it stops first. It
+/// did overlap once the relative speeds fell below about 1.5e-154: their
+/// squares (`dv . dv`, the cross product squared) in geometry's contact
+/// kernel were then subnormal and lost their digits, the predicted
+/// contacts went wrong and the pair overlapped. Minimal case found (from
+/// the main property): a periodic 2.05 x 3.3511 box of 2 disks, r = 0.5,
+/// lattice start, seed 1125363770752591139, re-basing every 1: after 4175
+/// events (913 collisions, t = 1.4e157, |v| = 1.7e-157) the closest pair
+/// was at 1 - 9e-12, after 4333 at 0.47, and the engine ran on without a
+/// word. Scaling slow pairs in the kernel cost 2-3 % of every event
+/// (callgrind, session 11), so the engine instead stops with
+/// `BelowPrecision` at the first collision slower than
+/// `SLOWEST_COLLISION` (1.3e-140), fourteen decades before. The main
+/// properties keep inelastic scenes without an energy input well above
+/// this (see `collision_cap`).
 #[test]
-fn a_box_cooled_below_1e_154_never_overlaps() {
+fn a_box_cooled_below_precision_stops_before_it_overlaps() {
     let mut scene = Scene::periodic_box(2, 2.05, 3.351111054801872);
     scene.collisions.restitution = 0.5;
     scene.run.seed = 1125363770752591139;
     scene.run.rebase_interval = 1.0;
     let mut sim = build(&scene, None, ()).unwrap();
+    let mut stopped = None;
     for _ in 0..50 {
-        sim.advance(events(100)).unwrap();
+        let step = sim.advance(events(100));
         let a = sim.audit();
         assert!(
             a.min_pair_distance >= 1.0 - CONTACT_TOL,
@@ -1169,5 +1172,15 @@ fn a_box_cooled_below_1e_154_never_overlaps() {
             a.min_pair_distance,
             sim.time()
         );
+        if let Err(e) = step {
+            stopped = Some(e);
+            break;
+        }
+    }
+    match stopped {
+        Some(EngineError::BelowPrecision { normal_speed, .. }) => {
+            assert!(normal_speed < 0.0 && normal_speed > -SLOWEST_COLLISION);
+        }
+        other => panic!("the box cooled by 1e314 without stopping: {other:?}"),
     }
 }

@@ -23,6 +23,12 @@ use crate::Vec2;
 /// error scales with `|dr| diameter` rather than `|dr|^2`, so grazing
 /// contacts of distant pairs are not lost to cancellation.
 ///
+/// Domain: `|dv|` above about 1.5e-154, where `dv . dv` is still a normal
+/// number; below it the squares lose their digits and the contact is wrong.
+/// Callers keep their pairs above it (the engine stops a gas that cools
+/// that far), and within it the result is homogeneous of degree -1 in
+/// `dv`, bit for bit, under scaling by powers of two.
+///
 /// The result is a pure function of the inputs and bitwise symmetric under
 /// swapping the pair, `f(dr, dv) == f(-dr, -dv)`: every term is a product of
 /// one component of `dr` and one of `dv` (or a square), so negating both
@@ -38,37 +44,11 @@ pub fn time_to_contact_disk_disk(dr: Vec2, dv: Vec2, diameter: f64) -> Option<f6
             return Some(0.0);
         }
         let a = dv.x * dv.x + dv.y * dv.y;
-        if a < SLOW_A {
-            return contact_of_a_slow_pair(dr, dv, diameter, c);
-        }
         let cross = dr.x * dv.y - dr.y * dv.x;
         let disc = a * (diameter * diameter) - cross * cross;
         if disc >= 0.0 {
             return Some(c / (disc.sqrt() - b));
         }
-    }
-    None
-}
-
-/// Below this `dv . dv` (2^-600, |dv| < 5e-91) the squares of `dv` near
-/// underflow: below about 1e-154 in |dv| they are subnormal and lose their
-/// digits, and a cooled gas then overlaps.
-const SLOW_A: f64 = f64::from_bits((1023 - 600) << 52);
-
-/// The kernel of a pair too slow for squares of `dv`: the contact time is
-/// homogeneous of degree -1 in `dv`, and scaling by a power of two is
-/// exact, so `dv 2^600` gives the same bits the kernel would give with
-/// unbounded exponents, times 2^600.
-#[cold]
-fn contact_of_a_slow_pair(dr: Vec2, dv: Vec2, diameter: f64, c: f64) -> Option<f64> {
-    const UP: f64 = f64::from_bits((1023 + 600) << 52);
-    let dv = dv * UP;
-    let b = dr.x * dv.x + dr.y * dv.y;
-    let a = dv.x * dv.x + dv.y * dv.y;
-    let cross = dr.x * dv.y - dr.y * dv.x;
-    let disc = a * (diameter * diameter) - cross * cross;
-    if disc >= 0.0 {
-        return Some(c / (disc.sqrt() - b) * UP);
     }
     None
 }

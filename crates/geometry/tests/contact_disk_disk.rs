@@ -497,19 +497,20 @@ fn distant_grazing_pair_is_not_lost_to_cancellation() {
 proptest! {
     #![proptest_config(config(512, 0x5eed_5105))]
 
-    /// Slow pairs: the contact time is homogeneous of degree -1 in `dv`, and
-    /// scaling `dv` by a power of two is exact, so a pair slowed by 2^-k
-    /// touches exactly 2^k times later, bit for bit, down to speeds of
-    /// 1e-290. Without the kernel's slow-pair branch the squares of `dv`
-    /// turn subnormal below |dv| ~ 1e-154 and the contacts are wrong (a
-    /// cooled box overlapped: engine test `a_box_cooled_below_1e_154_...`).
+    /// Slow pairs within the kernel's domain: the contact time is
+    /// homogeneous of degree -1 in `dv`, and scaling `dv` by a power of two
+    /// is exact, so a pair slowed by 2^-k touches exactly 2^k times later,
+    /// bit for bit, down to |dv| ~ 3e-152 (k < 500). Below |dv| ~ 1.5e-154
+    /// the squares of `dv` are subnormal and this fails (k = 538 for a unit
+    /// speed): the engine stops a gas before it gets there
+    /// (`a_box_cooled_below_precision_stops_before_it_overlaps`).
     #[test]
     fn a_slowed_pair_touches_exactly_as_much_later(
         p in 0.0..0.99f64,
         gap in log_uniform(-3.0, 2.0),
         s in log_uniform(-1.0, 1.0),
         phi in 0.0..TAU,
-        k in 0i32..960,
+        k in 0i32..500,
     ) {
         let d = 1.0;
         let (dr, dv) = pair(d, p, gap, s, phi);
