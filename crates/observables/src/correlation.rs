@@ -91,6 +91,9 @@ pub struct VelocityCorrelation {
     /// Reused buffer of one layer's (x, v_x - mean).
     #[serde(skip)]
     shifted: Vec<(f64, f64)>,
+    /// Reused per-bin buffer of the one-pass relative reading.
+    #[serde(skip)]
+    fused: Vec<[f64; 3]>,
 }
 
 /// One layer's (x, v_x) in x order, and the bucket starts that sort it.
@@ -139,6 +142,7 @@ impl VelocityCorrelation {
             by_x: ByX::default(),
             relative: None,
             shifted: Vec::new(),
+            fused: Vec::new(),
         }
     }
 
@@ -401,23 +405,78 @@ impl Pairs {
             acc[0][0] += va * va;
             acc[0][1] += 1.0;
             for &(xb, vb) in &m[a + 1..] {
-                let d = (xa - xb).abs();
-                // Minimum image, the modulo's `if d > L_x/2 { w - d }`:
-                // w - d is exact for d > L_x/2 (Sterbenz) and then below
-                // d; for d <= L_x/2 it rounds to >= L_x/2 >= d. Written
-                // as a comparison of the two it is one `minsd`.
-                let e = w - d;
-                let dx = if e < d { e } else { d };
-                // dx / dr >= 0, so the truncating cast is the floor;
-                // clamping before it (floor is monotone) is the same as
-                // min(floor, bins - 1), and a `minsd` instead of a branch.
-                let q = dx / dr;
-                let q = if q < top { q } else { top };
-                let r = q as u32 as usize + 1;
+                let r = self.full_bin((xa - xb).abs());
                 let cell = &mut acc[r];
                 cell[0] += va * vb;
                 cell[1] += 1.0;
             }
+        }
+    }
+
+    /// Bin of two disks `d = |xa - xb|` apart (x in [0, L_x]): the minimum
+    /// image and the clamped floor of [`Self::accumulate`].
+    #[inline(always)]
+    fn full_bin(&self, d: f64) -> usize {
+        // Minimum image, the modulo's `if d > L_x/2 { w - d }`: w - d is
+        // exact for d > L_x/2 (Sterbenz) and then below d; for d <= L_x/2
+        // it rounds to >= L_x/2 >= d. Written as a comparison of the two
+        // it is one `minsd`.
+        let e = self.w - d;
+        let dx = if e < d { e } else { d };
+        // dx / dr >= 0, so the truncating cast is the floor; clamping
+        // before it (floor is monotone) is the same as min(floor, bins -
+        // 1), and a `minsd` instead of a branch.
+        let q = dx / self.dr;
+        let q = if q < self.top { q } else { self.top };
+        q as u32 as usize + 1
+    }
+
+    /// Both readings of one layer in one pass over its pairs (no cutoff):
+    /// `acc` gets the raw sums of [`Self::accumulate`], the same bits in
+    /// the same order; `rel` the sums of `(v_a - mean)(v_b - mean)`, as
+    /// `sum v_a v_b - mean sum (v_a + v_b) + mean^2 n` per bin from this
+    /// sample's sums in `fused` (the same numbers as a second pass over the
+    /// shifted velocities, to round-off, at about half its cost). The self
+    /// row of `rel` is summed over the shifted velocities, as that pass did.
+    fn accumulate_both(
+        &self,
+        m: &[(f64, f64)],
+        mean: f64,
+        acc: &mut [[f64; 2]],
+        rel: &mut [[f64; 2]],
+        fused: &mut Vec<[f64; 3]>,
+    ) {
+        debug_assert!(self.cutoff.is_none());
+        let rows = acc.len();
+        // Per bin: this sample's sum of v_a v_b, of v_a + v_b, and the
+        // raw pair count before it.
+        fused.clear();
+        fused.extend(acc.iter().map(|c| [0.0, 0.0, c[1]]));
+        for (a, &(xa, va)) in m.iter().enumerate() {
+            acc[0][0] += va * va;
+            acc[0][1] += 1.0;
+            let sa = va - mean;
+            rel[0][0] += sa * sa;
+            rel[0][1] += 1.0;
+            for &(xb, vb) in &m[a + 1..] {
+                let r = self.full_bin((xa - xb).abs());
+                let p = va * vb;
+                let cell = &mut acc[r];
+                cell[0] += p;
+                cell[1] += 1.0;
+                let f = &mut fused[r];
+                f[0] += p;
+                f[1] += va + vb;
+            }
+        }
+        let mm = mean * mean;
+        for r in 1..rows {
+            // Counts are whole numbers far below 2^53: the difference is
+            // this sample's count exactly.
+            let [vv, v, before] = fused[r];
+            let n = acc[r][1] - before;
+            rel[r][0] += vv - mean * v + mm * n;
+            rel[r][1] += n;
         }
     }
 }
@@ -470,9 +529,24 @@ impl Accumulator for VelocityCorrelation {
                 .layers
                 .entry(j)
                 .or_insert_with(|| LayerCorrelation::new(bins + 1, blocks_done));
-            kernel.accumulate(m, &mut self.by_x, &mut l.scratch[..=bins]);
-            if let Some(relative) = &mut self.relative {
-                let mean = m.iter().map(|&(_, v)| v).sum::<f64>() / m.len() as f64;
+            let Some(relative) = &mut self.relative else {
+                kernel.accumulate(m, &mut self.by_x, &mut l.scratch[..=bins]);
+                continue;
+            };
+            let mean = m.iter().map(|&(_, v)| v).sum::<f64>() / m.len() as f64;
+            if kernel.cutoff.is_none() {
+                let r = relative
+                    .entry(j)
+                    .or_insert_with(|| LayerCorrelation::new(bins + 1, blocks_done));
+                kernel.accumulate_both(
+                    m,
+                    mean,
+                    &mut l.scratch[..=bins],
+                    &mut r.scratch[..=bins],
+                    &mut self.fused,
+                );
+            } else {
+                kernel.accumulate(m, &mut self.by_x, &mut l.scratch[..=bins]);
                 self.shifted.clear();
                 self.shifted.extend(m.iter().map(|&(x, v)| (x, v - mean)));
                 let l = relative
@@ -524,6 +598,8 @@ mod tests {
     use super::*;
     use crate::testutil::{column_info, gaussian, rng, uniform_open};
     use edisks_geometry::Vec2;
+    use proptest::prop_assert;
+    use proptest::prop_assert_eq;
     use std::f64::consts::TAU;
 
     /// Layers one diameter thick in an open column.
@@ -733,6 +809,89 @@ mod tests {
             }
         }
         out
+    }
+
+    /// The snapshots with each disk's v_x less the mean v_x of its unit
+    /// layer in that sample: the relative reading as first written.
+    fn shifted_by_layer_means(snaps: &[Snap], layers: usize) -> Vec<Snap> {
+        snaps
+            .iter()
+            .map(|(pos, vel)| {
+                let mut sum = vec![0.0; layers];
+                let mut count = vec![0usize; layers];
+                for (p, v) in pos.iter().zip(vel) {
+                    let j = p.y.floor() as usize;
+                    sum[j] += v.x;
+                    count[j] += 1;
+                }
+                let vel = pos
+                    .iter()
+                    .zip(vel)
+                    .map(|(p, v)| {
+                        let j = p.y.floor() as usize;
+                        Vec2::new(v.x - sum[j] / count[j] as f64, v.y)
+                    })
+                    .collect();
+                (pos.clone(), vel)
+            })
+            .collect()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+        /// The one-pass relative reading against a second pass over the
+        /// shifted velocities: the same pair counts exactly, the same sums
+        /// to round-off of the pair products' magnitudes; the raw reading
+        /// beside it keeps its bits.
+        #[test]
+        fn the_one_pass_relative_reading_equals_a_pass_over_shifted_velocities(
+            n in 2usize..150,
+            samples in 1usize..5,
+            seed in 0u64..1000,
+            width in 5.0f64..60.0,
+            dr in 0.3f64..4.0,
+            drift in -2.0f64..2.0,
+        ) {
+            let layers = 3;
+            let mut snaps = random_snapshots(n, layers, samples, seed, |u| width * u);
+            for (_, vel) in &mut snaps {
+                for v in vel.iter_mut() {
+                    v.x += drift;
+                }
+            }
+            let mut c = VelocityCorrelation::new(unit_layers(), width, dr, layers as f64, &[], 1 << 20)
+                .with_relative();
+            feed(&mut c, &snaps);
+            let bins = c.bins;
+            let raw = brute_force(&snaps, width, dr, layers);
+            let shifted = shifted_by_layer_means(&snaps, layers);
+            let rel = brute_force(&shifted, width, dr, layers);
+            // The scale of each bin's terms: sum |v_a v_b| over its pairs.
+            let abs_snaps: Vec<Snap> = snaps
+                .iter()
+                .map(|(p, v)| (p.clone(), v.iter().map(|v| Vec2::new(v.x.abs(), 0.0)).collect()))
+                .collect();
+            let scale = brute_force(&abs_snaps, width, dr, layers);
+            for j in 0..layers {
+                let Some(got_raw) = c.layers.get(&j) else {
+                    prop_assert!(raw[j].iter().all(|b| b[1] == 0.0));
+                    continue;
+                };
+                let got_rel = &c.relative.as_ref().unwrap()[&j];
+                for r in 0..=bins {
+                    prop_assert_eq!(got_raw.scratch[r][0].to_bits(), raw[j][r][0].to_bits());
+                    prop_assert_eq!(got_raw.scratch[r][1], raw[j][r][1]);
+                    prop_assert_eq!(got_rel.scratch[r][1], rel[j][r][1]);
+                    let (g, w) = (got_rel.scratch[r][0], rel[j][r][0]);
+                    if r == 0 {
+                        prop_assert_eq!(g.to_bits(), w.to_bits());
+                    }
+                    let tol = 1e-13 * (scale[j][r][0] + rel[j][r][1]);
+                    prop_assert!((g - w).abs() <= tol, "layer {} bin {}: {} vs {} (tol {})", j, r, g, w, tol);
+                }
+            }
+        }
     }
 
     #[test]
