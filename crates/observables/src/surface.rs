@@ -37,7 +37,10 @@ use std::collections::BTreeMap;
 use edisks_engine::{Snapshot, SystemInfo};
 use serde::{Deserialize, Serialize};
 
+use std::f64::consts::FRAC_PI_2;
+
 use crate::current::{SeriesMean, out_of_range};
+use crate::layers::floor_i64;
 use crate::structure_factor::{StructureFactor, StructureFactorSpec};
 use crate::{Accumulator, Estimate, ObservablesError, Table};
 
@@ -350,10 +353,12 @@ impl Surface {
             if p.y - r >= top || p.y + r <= 0.0 {
                 continue;
             }
-            let i0 = ((p.x - r) / cw).floor() as i64;
-            let i1 = ((p.x + r) / cw).floor() as i64;
-            let j0 = ((p.y - r) / lh).floor().max(0.0) as usize;
-            let j1 = (((p.y + r) / lh).floor() as usize).min(n_layers - 1);
+            // `floor_i64` is `floor() as i64` without the library call
+            // (x86-64 before SSE4.1 has no rounding instruction).
+            let i0 = floor_i64((p.x - r) / cw);
+            let i1 = floor_i64((p.x + r) / cw);
+            let j0 = floor_i64((p.y - r) / lh).max(0) as usize;
+            let j1 = (floor_i64((p.y + r) / lh).max(0) as usize).min(n_layers - 1);
             // Quadrant areas at the cell corners (relative to the centre),
             // each shared by up to four cells: (ni + 1) (nj + 1) evaluations
             // instead of 4 ni nj, from one chord primitive per grid line.
@@ -480,6 +485,14 @@ fn mean_and_roughness2(row: &[f64]) -> (f64, f64) {
 
 /// `int_0^x sqrt(r^2 - X^2) dX` for `|x| <= r`.
 fn chord_primitive(x: f64, r: f64) -> f64 {
+    // On or past the rim (the right edge of most disks' last column): the
+    // formula's sqrt is 0 and asin(+-1) = +-pi/2 exactly, so skip the call.
+    if x >= r {
+        return 0.5 * (r * r * FRAC_PI_2);
+    }
+    if x <= -r {
+        return 0.5 * (r * r * -FRAC_PI_2);
+    }
     let c = (r * r - x * x).max(0.0).sqrt();
     0.5 * (x * c + r * r * (x / r).clamp(-1.0, 1.0).asin())
 }
@@ -697,6 +710,41 @@ mod tests {
     fn rect_area(x0: f64, x1: f64, y0: f64, y1: f64, r: f64) -> f64 {
         quadrant_area(x1, y1, r) - quadrant_area(x0, y1, r) - quadrant_area(x1, y0, r)
             + quadrant_area(x0, y0, r)
+    }
+
+    /// `chord_primitive` as first written, without the rim shortcuts.
+    fn chord_primitive_formula(x: f64, r: f64) -> f64 {
+        let c = (r * r - x * x).max(0.0).sqrt();
+        0.5 * (x * c + r * r * (x / r).clamp(-1.0, 1.0).asin())
+    }
+
+    proptest::proptest! {
+        /// The rim shortcuts give the formula's bits, on the rim, one ulp
+        /// either side of it, past it and anywhere inside.
+        #[test]
+        fn chord_primitive_shortcuts_equal_the_formula_bit_for_bit(
+            r in 0.05f64..3.0,
+            t in -1.5f64..1.5,
+        ) {
+            let mut xs = vec![t * r];
+            for e in [r, -r] {
+                xs.extend([e, f64::from_bits(e.to_bits() - 1), f64::from_bits(e.to_bits() + 1)]);
+            }
+            for x in xs {
+                let (new, old) = (chord_primitive(x, r), chord_primitive_formula(x, r));
+                proptest::prop_assert_eq!(new.to_bits(), old.to_bits(), "x {} r {}", x, r);
+            }
+        }
+
+        /// The floor without the library call is the library's floor.
+        #[test]
+        fn floor_i64_is_the_floor(x in -1e6f64..1e6, k in -3i64..3) {
+            for y in [x, k as f64, k as f64 - 1e-300, f64::from_bits((k as f64).to_bits() + 1)] {
+                proptest::prop_assert_eq!(floor_i64(y), y.floor() as i64, "{}", y);
+                proptest::prop_assert_eq!(floor_i64(y).max(0) as usize, y.floor().max(0.0) as usize);
+                proptest::prop_assert_eq!(floor_i64(y).max(0) as usize, y.floor() as usize);
+            }
+        }
     }
 
     #[test]
