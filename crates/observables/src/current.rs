@@ -55,38 +55,45 @@ impl CurrentSpec {
     pub fn validate(&self) -> Result<(), ObservablesError> {
         let key = |k: &str| format!("observables.current.{k}");
         if !self.y_low.is_finite() || self.y_low < 0.0 {
-            return Err(out_of_range(key("y_low"), self.y_low, "finite and >= 0"));
+            return Err(ObservablesError::out_of_range(
+                key("y_low"),
+                self.y_low,
+                "finite and >= 0",
+            ));
         }
         if let Some(h) = self.y_high
             && (!h.is_finite() || h <= self.y_low)
         {
-            return Err(out_of_range(key("y_high"), h, "finite and > y_low"));
+            return Err(ObservablesError::out_of_range(
+                key("y_high"),
+                h,
+                "finite and > y_low",
+            ));
         }
         if self.stride == 0 {
-            return Err(out_of_range(key("stride"), self.stride, ">= 1"));
+            return Err(ObservablesError::out_of_range(
+                key("stride"),
+                self.stride,
+                ">= 1",
+            ));
         }
         if self.max_samples == 0 {
-            return Err(out_of_range(key("max_samples"), self.max_samples, ">= 1"));
+            return Err(ObservablesError::out_of_range(
+                key("max_samples"),
+                self.max_samples,
+                ">= 1",
+            ));
         }
         if let Some(w) = self.window
             && (!w.is_finite() || w <= 0.0)
         {
-            return Err(out_of_range(key("window"), w, "finite and > 0"));
+            return Err(ObservablesError::out_of_range(
+                key("window"),
+                w,
+                "finite and > 0",
+            ));
         }
         Ok(())
-    }
-}
-
-/// Builds an [`ObservablesError::OutOfRange`].
-pub(crate) fn out_of_range(
-    key: String,
-    value: impl std::fmt::Display,
-    allowed: &str,
-) -> ObservablesError {
-    ObservablesError::OutOfRange {
-        key,
-        value: value.to_string(),
-        allowed: allowed.to_string(),
     }
 }
 

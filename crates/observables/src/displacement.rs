@@ -14,7 +14,6 @@ use std::collections::BTreeMap;
 use edisks_engine::{Snapshot, SystemInfo};
 use serde::{Deserialize, Serialize};
 
-use crate::current::out_of_range;
 use crate::{Accumulator, Estimate, ObservablesError, Table};
 
 /// The `[observables.displacement]` section.
@@ -42,14 +41,26 @@ impl DisplacementSpec {
     pub fn validate(&self) -> Result<(), ObservablesError> {
         let key = |k: &str| format!("observables.displacement.{k}");
         if !self.start.is_finite() || self.start < 0.0 {
-            return Err(out_of_range(key("start"), self.start, "finite and >= 0"));
+            return Err(ObservablesError::out_of_range(
+                key("start"),
+                self.start,
+                "finite and >= 0",
+            ));
         }
         if self.times.is_empty() {
-            return Err(out_of_range(key("times"), "[]", "a non-empty list"));
+            return Err(ObservablesError::out_of_range(
+                key("times"),
+                "[]",
+                "a non-empty list",
+            ));
         }
         for &t in &self.times {
             if !t.is_finite() || t <= 0.0 {
-                return Err(out_of_range(key("times"), t, "finite and > 0"));
+                return Err(ObservablesError::out_of_range(
+                    key("times"),
+                    t,
+                    "finite and > 0",
+                ));
             }
         }
         Ok(())

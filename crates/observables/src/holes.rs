@@ -35,7 +35,7 @@ use std::collections::BTreeMap;
 use edisks_engine::{Snapshot, SystemInfo};
 use serde::{Deserialize, Serialize};
 
-use crate::current::{SeriesMean, out_of_range};
+use crate::current::SeriesMean;
 use crate::{Accumulator, Estimate, ObservablesError, Table};
 
 /// The `[observables.holes]` section.
@@ -85,24 +85,36 @@ impl HolesSpec {
     pub fn validate(&self) -> Result<(), ObservablesError> {
         let key = |k: &str| format!("observables.holes.{k}");
         if self.columns == Some(0) {
-            return Err(out_of_range(key("columns"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(key("columns"), 0, ">= 1"));
         }
         if let Some(t) = self.threshold
             && (!t.is_finite() || t <= 0.0)
         {
-            return Err(out_of_range(key("threshold"), t, "finite and > 0"));
+            return Err(ObservablesError::out_of_range(
+                key("threshold"),
+                t,
+                "finite and > 0",
+            ));
         }
         if self.stride == 0 {
-            return Err(out_of_range(key("stride"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(key("stride"), 0, ">= 1"));
         }
         if self.max_samples == 0 {
-            return Err(out_of_range(key("max_samples"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(
+                key("max_samples"),
+                0,
+                ">= 1",
+            ));
         }
         if self.min_width == 0 {
-            return Err(out_of_range(key("min_width"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(key("min_width"), 0, ">= 1"));
         }
         if self.window == 0 || self.window > 100_000 {
-            return Err(out_of_range(key("window"), self.window, "1 to 100000"));
+            return Err(ObservablesError::out_of_range(
+                key("window"),
+                self.window,
+                "1 to 100000",
+            ));
         }
         Ok(())
     }

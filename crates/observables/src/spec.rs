@@ -260,12 +260,24 @@ impl ObservablesError {
     }
 }
 
-fn out_of_range(key: &str, value: impl std::fmt::Display, allowed: &str) -> ObservablesError {
-    ObservablesError::OutOfRange {
-        key: format!("observables.{key}"),
-        value: value.to_string(),
-        allowed: allowed.to_string(),
+impl ObservablesError {
+    /// An [`ObservablesError::OutOfRange`] at the full dotted `key`.
+    pub(crate) fn out_of_range(
+        key: String,
+        value: impl std::fmt::Display,
+        allowed: &str,
+    ) -> ObservablesError {
+        ObservablesError::OutOfRange {
+            key,
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
     }
+}
+
+/// Out of range at `observables.<key>`.
+fn out_of_range(key: &str, value: impl std::fmt::Display, allowed: &str) -> ObservablesError {
+    ObservablesError::out_of_range(format!("observables.{key}"), value, allowed)
 }
 
 fn positive(key: &str, v: f64) -> Result<(), ObservablesError> {

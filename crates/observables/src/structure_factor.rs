@@ -38,7 +38,6 @@ use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 
-use crate::current::out_of_range;
 use crate::{ObservablesError, Table};
 
 /// The time window applied to each column before the transform.
@@ -105,13 +104,21 @@ impl StructureFactorSpec {
     pub fn validate(&self) -> Result<(), ObservablesError> {
         let key = |k: &str| format!("observables.surface.structure_factor.{k}");
         if self.k_max_index == 0 {
-            return Err(out_of_range(key("k_max_index"), self.k_max_index, ">= 1"));
+            return Err(ObservablesError::out_of_range(
+                key("k_max_index"),
+                self.k_max_index,
+                ">= 1",
+            ));
         }
         if self.omega_max_index == Some(0) {
-            return Err(out_of_range(key("omega_max_index"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(
+                key("omega_max_index"),
+                0,
+                ">= 1",
+            ));
         }
         if self.segments == 0 {
-            return Err(out_of_range(key("segments"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(key("segments"), 0, ">= 1"));
         }
         Ok(())
     }

@@ -39,7 +39,7 @@ use serde::{Deserialize, Serialize};
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::current::{SeriesMean, out_of_range};
+use crate::current::SeriesMean;
 use crate::layers::floor_i64;
 use crate::structure_factor::{StructureFactor, StructureFactorSpec};
 use crate::{Accumulator, Estimate, ObservablesError, Table};
@@ -141,45 +141,61 @@ impl SurfaceSpec {
     pub fn validate(&self) -> Result<(), ObservablesError> {
         let key = |k: &str| format!("observables.surface.{k}");
         if self.columns == Some(0) {
-            return Err(out_of_range(key("columns"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(key("columns"), 0, ">= 1"));
         }
         for (name, v) in [("layer", self.layer), ("max_height", self.max_height)] {
             if let Some(v) = v
                 && (!v.is_finite() || v <= 0.0)
             {
-                return Err(out_of_range(key(name), v, "finite and > 0"));
+                return Err(ObservablesError::out_of_range(
+                    key(name),
+                    v,
+                    "finite and > 0",
+                ));
             }
         }
         if !(self.reference_fraction > 0.0 && self.reference_fraction <= 1.0) {
-            return Err(out_of_range(
+            return Err(ObservablesError::out_of_range(
                 key("reference_fraction"),
                 self.reference_fraction,
                 "in (0, 1]",
             ));
         }
         if !(self.ratio > 0.0 && self.ratio < 1.0) {
-            return Err(out_of_range(key("ratio"), self.ratio, "in (0, 1)"));
+            return Err(ObservablesError::out_of_range(
+                key("ratio"),
+                self.ratio,
+                "in (0, 1)",
+            ));
         }
         if self.smoothing.is_multiple_of(2) {
-            return Err(out_of_range(
+            return Err(ObservablesError::out_of_range(
                 key("smoothing"),
                 self.smoothing,
                 "an odd integer >= 1",
             ));
         }
         if self.stride == 0 {
-            return Err(out_of_range(key("stride"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(key("stride"), 0, ">= 1"));
         }
         if self.max_samples == 0 {
-            return Err(out_of_range(key("max_samples"), 0, ">= 1"));
+            return Err(ObservablesError::out_of_range(
+                key("max_samples"),
+                0,
+                ">= 1",
+            ));
         }
         for r in &self.readings {
             if let SurfaceReading::Threshold { ratio, smoothing } = *r {
                 if !(ratio > 0.0 && ratio < 1.0) {
-                    return Err(out_of_range(key("readings.ratio"), ratio, "in (0, 1)"));
+                    return Err(ObservablesError::out_of_range(
+                        key("readings.ratio"),
+                        ratio,
+                        "in (0, 1)",
+                    ));
                 }
                 if smoothing.is_multiple_of(2) {
-                    return Err(out_of_range(
+                    return Err(ObservablesError::out_of_range(
                         key("readings.smoothing"),
                         smoothing,
                         "an odd integer >= 1",
