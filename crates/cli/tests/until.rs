@@ -62,6 +62,10 @@ fn a_loose_target_stops_by_accuracy_and_resumes_to_the_same_stop() {
             e["target"].as_f64().unwrap(),
         );
         assert!(e["met"] == true && e["plateau"] == true, "{name}: {e}");
+        // A plateau is read from at least 32 blocks (STOP_MIN_BLOCKS).
+        assert_eq!(e["plateau_check"], "reached", "{name}: {e}");
+        assert!(e["blocks"].as_u64().unwrap() >= 32, "{name}: {e}");
+        assert!(e["block_size"].as_u64().unwrap() >= 1, "{name}: {e}");
         assert!(error > 0.0 && error <= target, "{name}: {e}");
         // The verdict is on the very estimate the summary reports.
         let reported = match name {

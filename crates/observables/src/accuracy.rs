@@ -10,7 +10,7 @@
 //! clock), so that a continued run asks at the same points and stops at the
 //! same event.
 
-use crate::blocking::BlockedError;
+use crate::blocking::{BlockedError, PlateauCheck};
 
 /// The error asked of one estimate: relative, absolute, or both (then the
 /// looser, `max(rel |value|, abs)`, so that a value near zero can be met).
@@ -45,6 +45,13 @@ pub struct Assessment {
     pub error: f64,
     /// Whether the blocking has reached a plateau (false: not trusted).
     pub plateau: bool,
+    /// What the plateau test found, with the block size and count the
+    /// error was read at (0 and 0 with no error).
+    pub check: PlateauCheck,
+    /// Samples per block at the error's block size.
+    pub block_size: u64,
+    /// Blocks at that size.
+    pub blocks: u64,
 }
 
 impl Assessment {
@@ -56,6 +63,9 @@ impl Assessment {
                 value,
                 error: b.error,
                 plateau: b.plateau,
+                check: b.check,
+                block_size: b.block_size,
+                blocks: b.blocks,
             },
             None => Assessment::unknown(value),
         }
@@ -67,6 +77,9 @@ impl Assessment {
             value,
             error: f64::NAN,
             plateau: false,
+            check: PlateauCheck::NoSamples,
+            block_size: 0,
+            blocks: 0,
         }
     }
 }
@@ -82,6 +95,13 @@ pub struct Verdict {
     pub allowed: f64,
     /// The blocking's plateau flag.
     pub plateau: bool,
+    /// Why the plateau was or was not reached, and at which block size
+    /// and count the error was read (as [`Assessment`]).
+    pub check: PlateauCheck,
+    /// Samples per block at the error's block size.
+    pub block_size: u64,
+    /// Blocks at that size.
+    pub blocks: u64,
     /// Error within `allowed`, on a plateau, all numbers finite.
     pub met: bool,
 }
@@ -99,6 +119,9 @@ pub fn judge(a: Assessment, t: Tolerance) -> Verdict {
         error: a.error,
         allowed,
         plateau: a.plateau,
+        check: a.check,
+        block_size: a.block_size,
+        blocks: a.blocks,
         met,
     }
 }
@@ -330,7 +353,9 @@ mod tests {
             abs in proptest::option::of(1e-4..10.0f64),
         ) {
             let t = Tolerance { rel, abs };
-            let v = judge(Assessment { value, error, plateau }, t);
+            let check = if plateau { PlateauCheck::Reached } else { PlateauCheck::StillGrowing };
+            let a = Assessment { value, error, plateau, check, block_size: 64, blocks: 32 };
+            let v = judge(a, t);
             let by_rel = rel.is_some_and(|r| error <= r * value.abs());
             let by_abs = abs.is_some_and(|a| error <= a);
             prop_assert_eq!(v.met, plateau && (by_rel || by_abs));

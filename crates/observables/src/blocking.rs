@@ -75,9 +75,50 @@ pub struct BlockedError {
     /// blocks above its 99% chi^2 bound (the halves test): the error has
     /// stopped growing over the whole run.
     pub plateau: bool,
+    /// Blocks at the block size it was read at.
+    pub blocks: u64,
+    /// What the plateau test found ([`PlateauCheck::Reached`] exactly when
+    /// `plateau`): which of its conditions failed first, so that a run
+    /// that never stops by accuracy says why.
+    pub check: PlateauCheck,
 }
 
-/// True unless a level above `chosen` (with enough blocks) shows the error
+/// The outcome of the plateau test of one blocked error, in the order the
+/// conditions are tried.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlateauCheck {
+    /// Too few samples for an error at all.
+    NoSamples,
+    /// The block-size rule found no block size: the run is short for the
+    /// series' correlation time.
+    NoBlockSize,
+    /// The error was read at fewer than [`STOP_MIN_BLOCKS`] blocks.
+    TooFewBlocks,
+    /// A larger block size with at least [`PLATEAU_MIN_BLOCKS`] blocks has
+    /// an error above it by more than [`PLATEAU_Z`] standard errors.
+    StillGrowing,
+    /// A block size with 2 to 7 blocks has an error above its 99% chi^2
+    /// bound (the halves test).
+    FewBlocksHigh,
+    /// Every condition holds: the error has stopped growing.
+    Reached,
+}
+
+impl PlateauCheck {
+    /// A snake_case name (summary.json's `plateau_check`).
+    pub fn name(self) -> &'static str {
+        match self {
+            PlateauCheck::NoSamples => "no_samples",
+            PlateauCheck::NoBlockSize => "no_block_size",
+            PlateauCheck::TooFewBlocks => "too_few_blocks",
+            PlateauCheck::StillGrowing => "still_growing",
+            PlateauCheck::FewBlocksHigh => "few_blocks_high",
+            PlateauCheck::Reached => "reached",
+        }
+    }
+}
+
+/// `Reached` unless a level above `chosen` (with enough blocks) shows the error
 /// still growing: e_m <= e (1 + Z / sqrt(2 (blocks_m - 1))). The noise is
 /// scaled from the chosen error `e`, not from e_m, so that growth does not
 /// widen its own threshold.
@@ -87,16 +128,32 @@ pub struct BlockedError {
 /// it to see growth), and the levels with 2 to 7 blocks (the run's own
 /// halves, thirds, ...) stay below [`FEW_BLOCKS_RATIO`]: a correlation
 /// longer than an eighth of the run shows only there.
-fn plateau_beyond(levels: &[LevelError], chosen: usize) -> bool {
+///
+/// The conditions are tried one by one and the first that fails is
+/// returned (too few blocks, then a growing level, then a high few-block
+/// one).
+fn plateau_check(levels: &[LevelError], chosen: usize) -> PlateauCheck {
     let e = levels[chosen].error;
-    levels[chosen].blocks >= STOP_MIN_BLOCKS
-        && levels[chosen + 1..].iter().all(|l| {
-            if l.blocks >= PLATEAU_MIN_BLOCKS {
-                l.error <= e * (1.0 + PLATEAU_Z / (2.0 * (l.blocks as f64 - 1.0)).sqrt())
-            } else {
-                l.blocks < 2 || l.error <= e * FEW_BLOCKS_RATIO[l.blocks as usize - 2]
-            }
-        })
+    if levels[chosen].blocks < STOP_MIN_BLOCKS {
+        return PlateauCheck::TooFewBlocks;
+    }
+    let above = &levels[chosen + 1..];
+    let growing = above.iter().any(|l| {
+        l.blocks >= PLATEAU_MIN_BLOCKS
+            && l.error > e * (1.0 + PLATEAU_Z / (2.0 * (l.blocks as f64 - 1.0)).sqrt())
+    });
+    if growing {
+        return PlateauCheck::StillGrowing;
+    }
+    let high = above.iter().any(|l| {
+        (2..PLATEAU_MIN_BLOCKS).contains(&l.blocks)
+            && l.error > e * FEW_BLOCKS_RATIO[l.blocks as usize - 2]
+    });
+    if high {
+        PlateauCheck::FewBlocksHigh
+    } else {
+        PlateauCheck::Reached
+    }
 }
 
 /// Running block sums of a `k`-component series at every block size `2^l`.
@@ -358,11 +415,18 @@ impl Blocking {
     pub fn assess(&self, w: &[f64]) -> Option<BlockedError> {
         let levels = self.level_errors(w);
         let (chosen, rule_met) = self.choose(&levels)?;
+        let check = if rule_met {
+            plateau_check(&levels, chosen)
+        } else {
+            PlateauCheck::NoBlockSize
+        };
         Some(BlockedError {
             error: levels[chosen].error,
             block_size: levels[chosen].block_size,
             rule_met,
-            plateau: rule_met && plateau_beyond(&levels, chosen),
+            plateau: check == PlateauCheck::Reached,
+            blocks: levels[chosen].blocks,
+            check,
         })
     }
 
@@ -597,23 +661,29 @@ mod tests {
         // A flat curve from 64 blocks is a plateau; from 16 it is not (the
         // error from 16 blocks is uncertain by 18% and only one doubling
         // with 8 blocks is left above it).
-        assert!(plateau_beyond(&flat_levels(64), 0));
-        assert!(plateau_beyond(&flat_levels(STOP_MIN_BLOCKS), 0));
-        assert!(!plateau_beyond(&flat_levels(STOP_MIN_BLOCKS / 2), 0));
+        let reached = PlateauCheck::Reached;
+        assert_eq!(plateau_check(&flat_levels(64), 0), reached);
+        assert_eq!(plateau_check(&flat_levels(STOP_MIN_BLOCKS), 0), reached);
+        assert_eq!(
+            plateau_check(&flat_levels(STOP_MIN_BLOCKS / 2), 0),
+            PlateauCheck::TooFewBlocks
+        );
         // The few-block levels (here 4 and 2 blocks) are tested at their
         // chi^2 bounds: 1.945 at 4 blocks, 2.576 at 2 (the halves).
         for (blocks, bound) in [(4u64, 1.945), (2, 2.576)] {
             let mut levels = flat_levels(64);
             let l = levels.iter_mut().find(|l| l.blocks == blocks).unwrap();
             l.error = 0.99 * bound;
-            assert!(
-                plateau_beyond(&levels, 0),
+            assert_eq!(
+                plateau_check(&levels, 0),
+                reached,
                 "{blocks} blocks below the bound"
             );
             let l = levels.iter_mut().find(|l| l.blocks == blocks).unwrap();
             l.error = 1.01 * bound;
-            assert!(
-                !plateau_beyond(&levels, 0),
+            assert_eq!(
+                plateau_check(&levels, 0),
+                PlateauCheck::FewBlocksHigh,
                 "{blocks} blocks above the bound"
             );
         }
@@ -621,7 +691,7 @@ mod tests {
         // = 1.365 at 16 blocks.
         let mut levels = flat_levels(64);
         levels[2].error = 1.4;
-        assert!(!plateau_beyond(&levels, 0));
+        assert_eq!(plateau_check(&levels, 0), PlateauCheck::StillGrowing);
     }
 
     #[test]

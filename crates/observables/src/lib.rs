@@ -52,7 +52,9 @@ mod vx_pdf;
 pub use accumulator::Accumulator;
 pub use accuracy::{Assessment, Tolerance, Verdict, judge};
 pub use autocorrelation::{CorrelationTimes, correlation_times};
-pub use blocking::{BlockedError, Blocking, LevelError, PLATEAU_MIN_BLOCKS, PLATEAU_Z};
+pub use blocking::{
+    BlockedError, Blocking, LevelError, PLATEAU_MIN_BLOCKS, PLATEAU_Z, PlateauCheck,
+};
 pub use fit::{FitResult, Held, fit};
 pub use set::{Observables, SamplesOnly};
 pub use spec::{

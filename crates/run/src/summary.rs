@@ -141,6 +141,14 @@ pub struct UntilEstimate {
     pub target: Option<f64>,
     /// Whether the blocking had reached a plateau.
     pub plateau: bool,
+    /// What the plateau test found: `reached`, or the first condition that
+    /// failed (`no_samples`, `no_block_size`, `too_few_blocks`,
+    /// `still_growing`, `few_blocks_high`; docs/accuracy.md section 4).
+    pub plateau_check: &'static str,
+    /// Samples per block (of the estimate's series) the error was read at.
+    pub block_size: u64,
+    /// Blocks at that size.
+    pub blocks: u64,
     /// Error within target, on a plateau.
     pub met: bool,
 }
@@ -158,6 +166,9 @@ impl UntilReport {
                         error: finite(v.error),
                         target: finite(v.allowed),
                         plateau: v.plateau,
+                        plateau_check: v.check.name(),
+                        block_size: v.block_size,
+                        blocks: v.blocks,
                         met: v.met,
                     },
                 )
