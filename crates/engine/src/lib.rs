@@ -21,6 +21,7 @@ mod cells;
 mod checkpoint;
 mod disks;
 mod error;
+mod image;
 mod init;
 mod kind;
 mod lookahead;

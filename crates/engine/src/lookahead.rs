@@ -22,10 +22,6 @@ use crate::disks::NONE;
 use crate::rules::CollisionRule;
 use crate::system::System;
 
-/// Systems smaller than this fit in the caches and skip the pipeline
-/// (measured: docs/perf.md, "Session 3: memory at large N").
-pub(crate) const LOOKAHEAD_MIN_DISKS: usize = 50_000;
-
 impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
     /// One step of each stage (see the module documentation).
     #[inline(always)]

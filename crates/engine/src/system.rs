@@ -11,8 +11,8 @@ use edisks_geometry::{Field, Vec2};
 use crate::boundary::Boundary;
 use crate::cells::{Grid, PairStencil};
 use crate::disks::{Disks, NONE};
+use crate::image::nearest_image;
 use crate::kind::Kind;
-use crate::predict::nearest_image;
 use crate::rules::CollisionRule;
 use crate::{
     Checkpoint, CollisionRecord, Counters, EngineError, Ledger, Observer, SampleClock, SystemInfo,
@@ -21,6 +21,9 @@ use crate::{
 
 pub(crate) type Scheduler = LazyScheduler<Kind, CalendarQueue<Event<Kind>>>;
 
+/// Systems smaller than this fit in the caches and skip the lookahead
+/// pipeline (measured: docs/perf.md, "Session 3: memory at large N").
+const LOOKAHEAD_MIN_DISKS: usize = 50_000;
 /// Events between two checks for inelastic collapse.
 const COLLAPSE_WINDOW: u64 = 1 << 20;
 /// Simulated time a collapse window must advance, in tau.
@@ -113,7 +116,7 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
             scratch_v: Vec::new(),
             scratch_img: Vec::new(),
             pair_stencils,
-            lookahead: n >= crate::lookahead::LOOKAHEAD_MIN_DISKS,
+            lookahead: n >= LOOKAHEAD_MIN_DISKS,
         };
         match resume {
             Some(ck) => {
