@@ -19,6 +19,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::sweep_spec::{SweepSpec, SweepValue};
+pub use crate::sweep_spec::{same, value_text};
 
 /// A point's parameter value: one value, or in a grid one per axis.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -86,17 +87,6 @@ pub fn splitmix64(x: u64) -> u64 {
 pub fn point_seed(base: u64, index: usize, replica: u32) -> u64 {
     let key = ((index as u64) << 20) | u64::from(replica);
     splitmix64(base ^ splitmix64(key)) & ((1 << 53) - 1)
-}
-
-/// The value as it is written in folder names and overrides: the shortest
-/// decimal that reads back exactly.
-pub fn value_text(v: f64) -> String {
-    let s = format!("{v}");
-    if s.contains(['.', 'e', 'E']) || s.contains("inf") || s.contains("NaN") {
-        s
-    } else {
-        format!("{s}.0")
-    }
 }
 
 /// Every combination of the axes' values, first axis outermost: the
@@ -176,11 +166,6 @@ pub fn points(spec: &SweepSpec, base_seed: u64) -> Vec<Point> {
         }
     }
     out
-}
-
-/// Values equal to 1e-12 relative (sweep files give the same decimals).
-pub fn same(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300)
 }
 
 #[cfg(test)]

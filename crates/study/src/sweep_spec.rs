@@ -48,11 +48,11 @@ impl SweepValue {
         }
     }
 
-    /// Equal values: numbers to 1e-12 relative ([`crate::sweep_plan::same`]),
+    /// Equal values: numbers to 1e-12 relative ([`same`]),
     /// the rest exactly.
     pub fn same(&self, other: &SweepValue) -> bool {
         match (self, other) {
-            (SweepValue::Number(a), SweepValue::Number(b)) => crate::sweep_plan::same(*a, *b),
+            (SweepValue::Number(a), SweepValue::Number(b)) => same(*a, *b),
             (a, b) => a == b,
         }
     }
@@ -84,7 +84,7 @@ impl SweepValue {
     /// bare word as that string (`specular`), else TOML-quoted (`"true"`).
     pub fn override_text(&self) -> String {
         match self {
-            SweepValue::Number(x) => crate::sweep_plan::value_text(*x),
+            SweepValue::Number(x) => value_text(*x),
             SweepValue::Bool(b) => b.to_string(),
             SweepValue::Text(t) => {
                 let bare = edisks_run::Override::parse(&format!("k={t}"))
@@ -103,7 +103,7 @@ impl SweepValue {
     /// most 40 of them). Names stay unique by their index prefix.
     pub fn name_text(&self) -> String {
         match self {
-            SweepValue::Number(x) => crate::sweep_plan::value_text(*x),
+            SweepValue::Number(x) => value_text(*x),
             SweepValue::Bool(b) => b.to_string(),
             SweepValue::Text(t) => {
                 let s: String = t
@@ -710,6 +710,22 @@ pub fn parse_range(s: &str) -> Result<Vec<f64>> {
         )));
     }
     Ok((0..=n as u64).map(|i| start + i as f64 * step).collect())
+}
+
+/// The value as it is written in folder names and overrides: the shortest
+/// decimal that reads back exactly.
+pub fn value_text(v: f64) -> String {
+    let s = format!("{v}");
+    if s.contains(['.', 'e', 'E']) || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// Values equal to 1e-12 relative (sweep files give the same decimals).
+pub fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300)
 }
 
 #[cfg(test)]
