@@ -70,14 +70,18 @@ pub enum EngineError {
         /// The last colliding pair.
         b: u32,
     },
-    /// The gas has cooled below what double precision resolves: a pair
+    /// Relative speeds below what double precision resolves: a pair
     /// collided at a normal speed under [`SLOWEST_COLLISION`], and slower
     /// pairs' contact times (which square their relative velocity) would
-    /// underflow and be wrong.
+    /// underflow and be wrong. Either the whole gas has cooled that far, or
+    /// a few disks are in inelastic collapse (their relative speeds fall
+    /// geometrically, and this comes before [`EngineError::Collapse`]'s
+    /// window of 2^20 events).
     #[error(
-        "the gas has cooled below what double precision resolves at t = {time}: disks {a} and {b} collided \
+        "relative speeds below what double precision resolves at t = {time}: disks {a} and {b} collided \
          at a normal speed of {normal_speed:e} (the contact times of pairs below about 1e-154 underflow); \
-         stop the run earlier or give the scene an energy input"
+         either an inelastic collapse (set collisions.tc, the TC model, to run an inelastic scene like \
+         this) or a gas cooled that far (stop the run earlier or give the scene an energy input)"
     )]
     BelowPrecision {
         /// Simulated time.
@@ -95,7 +99,7 @@ pub enum EngineError {
 }
 
 /// The slowest collision the engine goes on after (|normal speed|, in
-/// sqrt(kT_w/m) or the scene's unit): 2^-465, about 1.3e-140, fourteen
+/// sqrt(kT_w/m) or the scene's unit): 2^-465, about 1.05e-140, fourteen
 /// decades above the relative speeds at which geometry's contact kernel
 /// underflows (|dv| ~ 1.5e-154, where dv . dv turns subnormal).
 pub const SLOWEST_COLLISION: f64 = f64::from_bits((1023 - 465) << 52);

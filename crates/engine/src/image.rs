@@ -1,5 +1,5 @@
 //! The nearest periodic image of a separation: one kernel, used by the
-//! prediction and by the collision.
+//! collision (the prediction works with its cells' image shifts).
 
 /// `d - p * (d / p).round()` for a separation `d` of two wrapped centres
 /// (`|d| < 1.5 p`), bit for bit, without the division and the library call

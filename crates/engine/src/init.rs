@@ -171,8 +171,9 @@ fn random(res: &Resolved, periodic: bool, rng: &mut Rng) -> Result<Vec<Vec2>, En
     let (cw, ch) = (w / nx as f64, h.max(1.0) / ny as f64);
     // Rows are ceil(h) to a height h, so they may be lower than a diameter
     // (columns, floor(w), never are): look as many rows away as a diameter
-    // spans. Only placements that would overlap are refused in addition, so
-    // every start that was valid before is drawn the same.
+    // spans. Only placements closer than the check's own margin (1 + 5e-7)
+    // to a disk two rows away are refused in addition, so a start that was
+    // valid before is drawn the same unless it had such a pair.
     let reach_y = (1.0 / ch).ceil() as i64;
     let mut grid: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
     let mut r: Vec<Vec2> = Vec::with_capacity(res.n);

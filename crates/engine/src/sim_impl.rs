@@ -36,6 +36,10 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer + Send + 'static> Simu
         }
     }
     fn advance(&mut self, limits: Limits) -> Result<Stop, EngineError> {
+        // A system stopped below the precision floor stays stopped.
+        if let Some(e) = &self.below_precision {
+            return Err(e.clone());
+        }
         self.run(limits)
     }
     fn start_observing(&mut self, interval: f64) {

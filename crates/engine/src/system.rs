@@ -53,7 +53,8 @@ pub(crate) struct System<F: Field, B: Boundary, C: CollisionRule, O: Observer> {
     pub collapse_window_time: f64,
     pub last_pair: (u32, u32),
     /// Set by a collision below [`crate::error::SLOWEST_COLLISION`]; the
-    /// loop returns it after that event.
+    /// loop returns it after that event, and every later `advance` at once
+    /// (the system is not continued: its `next_rebase` stays at -inf).
     pub below_precision: Option<EngineError>,
     scratch_r: Vec<Vec2>,
     scratch_v: Vec<Vec2>,
@@ -203,8 +204,8 @@ impl<F: Field, B: Boundary, C: CollisionRule, O: Observer> System<F, B, C, O> {
                         // A collision below the precision floor brings this
                         // branch forward (`next_rebase = -inf`): no test of
                         // its own on every event.
-                        if let Some(e) = self.below_precision.take() {
-                            return Err(e);
+                        if let Some(e) = &self.below_precision {
+                            return Err(e.clone());
                         }
                         self.rebase();
                     }

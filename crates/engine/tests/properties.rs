@@ -566,8 +566,13 @@ proptest! {
                 // x, a stack on a nearly specular floor): the engine must
                 // report it within two windows of 2^20 events, soundly.
                 let stop = sim.advance(events(3 << 20));
+                // A pair collapsing geometrically may first fall below the
+                // precision floor, which is reported as such.
                 prop_assert!(
-                    matches!(stop, Err(EngineError::Collapse { .. })),
+                    matches!(
+                        stop,
+                        Err(EngineError::Collapse { .. } | EngineError::BelowPrecision { .. })
+                    ),
                     "time stood still at {} but no collapse was reported: {:?}", t, stop
                 );
                 check_sound(sim.as_ref(), &scene, speeds0)?;
@@ -1151,7 +1156,8 @@ proptest! {
 /// word. Scaling slow pairs in the kernel cost 2-3 % of every event
 /// (callgrind, session 11), so the engine instead stops with
 /// `BelowPrecision` at the first collision slower than
-/// `SLOWEST_COLLISION` (1.3e-140), fourteen decades before. The main
+/// `SLOWEST_COLLISION` (1.05e-140), fourteen decades before; later
+/// `advance` calls return the same error. The main
 /// properties keep inelastic scenes without an energy input well above
 /// this (see `collision_cap`).
 #[test]
@@ -1177,10 +1183,14 @@ fn a_box_cooled_below_precision_stops_before_it_overlaps() {
             break;
         }
     }
-    match stopped {
+    match &stopped {
         Some(EngineError::BelowPrecision { normal_speed, .. }) => {
-            assert!(normal_speed < 0.0 && normal_speed > -SLOWEST_COLLISION);
+            assert!(*normal_speed < 0.0 && *normal_speed > -SLOWEST_COLLISION);
         }
         other => panic!("the box cooled by 1e314 without stopping: {other:?}"),
     }
+    // Stopped for good: a caller that goes on gets the same error.
+    let done = sim.counters().events;
+    assert_eq!(sim.advance(events(100)).err(), stopped);
+    assert_eq!(sim.counters().events, done);
 }
