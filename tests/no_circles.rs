@@ -52,6 +52,7 @@ fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
     let mut texts = BTreeMap::new();
     collect(src, src, &mut texts);
     let names: BTreeSet<String> = texts.keys().cloned().collect();
+    let reexports = reexports(texts.get("").map_or("", String::as_str), &names);
     texts
         .iter()
         .map(|(name, text)| {
@@ -63,23 +64,26 @@ fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
                     if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
                         continue;
                     }
-                    let path: Vec<&str> = text[at + prefix.len()..]
-                        .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
-                        .next()
-                        .unwrap_or("")
-                        .split("::")
-                        .collect();
-                    // The longest prefix of the path that is a module.
-                    for k in (1..=path.len()).rev() {
-                        let rel = path[..k].join("::");
-                        let full = if base.is_empty() {
-                            rel
-                        } else {
-                            format!("{base}::{rel}")
-                        };
-                        if names.contains(&full) {
-                            out.insert(full);
-                            break;
+                    for path in paths_at(&text[at + prefix.len()..]) {
+                        let path: Vec<&str> = path.split("::").collect();
+                        // The longest prefix of the path that is a module, or
+                        // for `crate::Item`, the module lib.rs re-exports it from.
+                        let module = (1..=path.len()).rev().find_map(|k| {
+                            let rel = path[..k].join("::");
+                            let full = if base.is_empty() {
+                                rel
+                            } else {
+                                format!("{base}::{rel}")
+                            };
+                            names.contains(&full).then_some(full)
+                        });
+                        let module = module.or_else(|| {
+                            (prefix == "crate::")
+                                .then(|| reexports.get(path[0]).cloned())
+                                .flatten()
+                        });
+                        if let Some(m) = module {
+                            out.insert(m);
                         }
                     }
                 }
@@ -89,6 +93,71 @@ fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
             (name.clone(), out)
         })
         .collect()
+}
+
+/// The paths a `crate::` or `super::` prefix leads to: one (`a::b`), or
+/// each of a group (`{a::b, c}`, nested groups by their leading path).
+fn paths_at(rest: &str) -> Vec<String> {
+    let ident = |c: char| c.is_alphanumeric() || c == '_' || c == ':';
+    if !rest.starts_with('{') {
+        return vec![rest.split(|c| !ident(c)).next().unwrap_or("").to_string()];
+    }
+    let (mut depth, mut end) = (0, rest.len());
+    for (i, c) in rest.char_indices() {
+        depth += match c {
+            '{' => 1,
+            '}' => -1,
+            _ => 0,
+        };
+        if depth == 0 {
+            end = i;
+            break;
+        }
+    }
+    let mut out = Vec::new();
+    let (mut depth, mut item) = (0, String::new());
+    for c in rest[1..end].chars().chain([',']) {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                let lead: String = item.trim().chars().take_while(|&c| ident(c)).collect();
+                out.push(lead.trim_end_matches(':').to_string());
+                item.clear();
+                continue;
+            }
+            _ => {}
+        }
+        item.push(c);
+    }
+    out
+}
+
+/// Item name -> the module lib.rs's `pub use module::{...}` takes it from
+/// (`crate::Item` names that module).
+fn reexports(lib: &str, names: &BTreeSet<String>) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    for stmt in lib.split(';') {
+        let Some(at) = stmt.find("pub use ") else {
+            continue;
+        };
+        let body: String = stmt[at + 8..].split_whitespace().collect();
+        let (module, items) = match body.split_once("::{") {
+            Some((m, rest)) => (m.to_string(), rest.trim_end_matches('}').to_string()),
+            None => match body.rsplit_once("::") {
+                Some((m, item)) => (m.to_string(), item.to_string()),
+                None => continue,
+            },
+        };
+        if !names.contains(&module) {
+            continue;
+        }
+        for item in items.split(',').filter(|i| !i.is_empty()) {
+            let name = item.rsplit("::").next().unwrap_or(item);
+            out.insert(name.to_string(), module.clone());
+        }
+    }
+    out
 }
 
 /// Each .rs file under `dir` as (module name, its code without comments

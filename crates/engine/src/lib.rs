@@ -24,6 +24,7 @@ mod error;
 mod image;
 mod init;
 mod kind;
+mod ledger;
 mod lookahead;
 mod observer;
 mod predict;
@@ -39,10 +40,11 @@ pub use build::{build, build_from, restore};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint, DiskState, SampleClock};
 pub use error::{EngineError, SLOWEST_COLLISION, SceneError};
 pub use init::Configuration;
+pub use ledger::{Counters, Ledger};
 pub use observer::{CollisionRecord, Observer, Snapshot, SystemInfo, WallRecord};
 pub use scene::{
     BoxKind, BoxSpec, CollisionSpec, ErrorTarget, FloorSpec, GravitySpec, RunSpec, Scene,
     StartKind, StartSpec, TopSpec,
 };
-pub use simulation::{Audit, Counters, Ledger, Limits, QueueCounts, Simulation, Stop};
+pub use simulation::{Audit, Limits, QueueCounts, Simulation, Stop};
 pub use validate::{Resolved, ResolvedScene, ToResolved};

@@ -26,6 +26,7 @@ mod blocking;
 mod correlation;
 pub mod current;
 pub mod displacement;
+mod error;
 mod events;
 mod fit;
 pub mod holes;
@@ -55,11 +56,11 @@ pub use autocorrelation::{CorrelationTimes, correlation_times};
 pub use blocking::{
     BlockedError, Blocking, LevelError, PLATEAU_MIN_BLOCKS, PLATEAU_Z, PlateauCheck,
 };
+pub use error::ObservablesError;
 pub use fit::{FitResult, Held, fit};
 pub use set::{Observables, SamplesOnly};
 pub use spec::{
-    CorrelationSpec, EventsSpec, FitSpec, ObservablesError, ObservablesSpec, ProfilesSpec,
-    TimeSeriesSpec, VxPdfSpec,
+    CorrelationSpec, EventsSpec, FitSpec, ObservablesSpec, ProfilesSpec, TimeSeriesSpec, VxPdfSpec,
 };
 pub use special::{gamma, incomplete_gamma, ln_gamma};
 pub use system::System;

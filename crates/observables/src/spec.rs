@@ -7,6 +7,7 @@
 use edisks_engine::SystemInfo;
 use serde::{Deserialize, Serialize};
 
+use crate::ObservablesError;
 use crate::current::CurrentSpec;
 use crate::displacement::DisplacementSpec;
 use crate::holes::HolesSpec;
@@ -232,45 +233,6 @@ impl Default for TimeSeriesSpec {
             enabled: false,
             stride: 1,
             ledger: true,
-        }
-    }
-}
-
-/// An invalid observables section.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ObservablesError {
-    /// A value outside its allowed range.
-    #[error("{key} = {value} is out of range: allowed is {allowed}")]
-    OutOfRange {
-        /// Dotted key, e.g. `observables.vx_pdf.bins`.
-        key: String,
-        /// The value given.
-        value: String,
-        /// Allowed range in words.
-        allowed: String,
-    },
-}
-
-impl ObservablesError {
-    /// The dotted key the error names (to point at its line).
-    pub fn key(&self) -> &str {
-        match self {
-            ObservablesError::OutOfRange { key, .. } => key,
-        }
-    }
-}
-
-impl ObservablesError {
-    /// An [`ObservablesError::OutOfRange`] at the full dotted `key`.
-    pub(crate) fn out_of_range(
-        key: String,
-        value: impl std::fmt::Display,
-        allowed: &str,
-    ) -> ObservablesError {
-        ObservablesError::OutOfRange {
-            key,
-            value: value.to_string(),
-            allowed: allowed.to_string(),
         }
     }
 }
