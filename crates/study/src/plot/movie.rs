@@ -200,12 +200,16 @@ fn mp4(
     let mut stdin = child.stdin.take().expect("stdin is piped");
     let mut buf = vec![0u8; w as usize * h as usize * 3];
     let mut written = Ok(());
+    let mut drawn = Ok(());
     for f in frames {
-        {
+        drawn = (|| {
             let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
             root.fill(&WHITE).map_err(pe)?;
             panel(f, width, scale, opts.colour).draw(&root)?;
-            root.present().map_err(pe)?;
+            root.present().map_err(pe)
+        })();
+        if drawn.is_err() {
+            break;
         }
         // A write that fails means ffmpeg stopped: its own words say why.
         written = stdin.write_all(&buf);
@@ -213,10 +217,13 @@ fn mp4(
             break;
         }
     }
+    // ffmpeg is waited for whatever happened, so that no process is left
+    // behind (a frame that failed to draw ends the movie short).
     drop(stdin);
     let status = child
         .wait()
         .map_err(|e| StudyError::io(format!("waiting for {FFMPEG}"), e))?;
+    drawn?;
     let said = messages.join().unwrap_or_default();
     if !status.success() || written.is_err() {
         return Err(StudyError::Draw(format!(
