@@ -134,7 +134,7 @@ grep '^#SBATCH' "$W/slurm-sweep/sweep.slurm"
 JOB=$(sbatch --parsable "$W/slurm-sweep/sweep.slurm")
 say "submitted array job $JOB"
 
-# Task 2 (the point folder points/002-*): wait for its first checkpoint,
+# Task 2 (the second point, points/001-*): wait for its first checkpoint,
 # then SIGKILL its edisks (the batch shell execs it: the task's pid).
 P2=$(jq -r '.points[1].dir' "$W/slurm-sweep/manifest.json")
 F2=$W/slurm-sweep/$P2
@@ -173,7 +173,7 @@ done
 for t in 1 2 3; do
     echo "task ${JOB}_$t: $(scontrol show job "${JOB}_$t" | grep -o -E '(JobState|ExitCode|Restarts|RunTime)=[A-Z0-9_:]*' | tr '\n' ' ')"
 done
-say "the killed task's Slurm log (both sessions, appended)"
+say "the killed task's Slurm log (opened for appending; the killed session, run -q, wrote nothing)"
 cat "$W/slurm-sweep/points/slurm-${JOB}_2.log"
 
 say "the same sweep, uninterrupted (edisks sweep --jobs 2)"
