@@ -104,14 +104,7 @@ fn produce<O: Observer>(case: &str, sim: &mut dyn Simulation<O>, cpp: f64, inter
     measured(sim, c0.collisions + (cpp * n).round() as u64);
     let wall = t.elapsed().as_secs_f64();
     let c1 = sim.counters();
-    let ck = sim.checkpoint();
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for d in &ck.disks {
-        for x in [d.r[0], d.r[1], d.v[0], d.v[1], d.t] {
-            h = (h ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3);
-        }
-        h = (h ^ u64::from(d.cell)).wrapping_mul(0x0100_0000_01b3);
-    }
+    let h = sim.checkpoint().state_hash();
     println!(
         "{case}: wall {wall:.3} s, {} events, {} collisions, state hash {h:016x}",
         c1.events - c0.events,

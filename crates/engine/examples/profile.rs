@@ -100,13 +100,7 @@ fn main() {
             // A hash of the final state's bits: equal hashes before and
             // after a change show that the trajectory is unchanged.
             let ck = sim.checkpoint();
-            let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-            for d in &ck.disks {
-                for x in [d.r[0], d.r[1], d.v[0], d.v[1], d.t] {
-                    h = (h ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3);
-                }
-                h = (h ^ u64::from(d.cell)).wrapping_mul(0x0100_0000_01b3);
-            }
+            let h = ck.state_hash();
             println!("state hash {h:016x}, counters {:?}", ck.counters);
         }
         "fresh" => {

@@ -80,6 +80,22 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
+    /// A 64-bit FNV-1a hash of the trajectory's bits: every disk's
+    /// position, velocity, state time and cell, in order. Equal hashes
+    /// before and after a change show that it kept the trajectory (the
+    /// hashes in docs/perf.md are of this form).
+    pub fn state_hash(&self) -> u64 {
+        const PRIME: u64 = 0x0100_0000_01b3;
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for d in &self.disks {
+            for x in [d.r[0], d.r[1], d.v[0], d.v[1], d.t] {
+                h = (h ^ x.to_bits()).wrapping_mul(PRIME);
+            }
+            h = (h ^ u64::from(d.cell)).wrapping_mul(PRIME);
+        }
+        h
+    }
+
     /// This checkpoint without its per-disk arrays (`disks` empty,
     /// `last_collision` none): the small part, to store or pass apart from
     /// them without copying them.
