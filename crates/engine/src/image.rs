@@ -22,14 +22,7 @@ pub(crate) fn nearest_image(d: f64, p: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::nearest_image;
-
-    /// A small deterministic generator (no dependency needed).
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
+    use crate::testutil::lcg;
 
     /// The nearest-image shift equals the division-and-round form bit for bit.
     #[test]

@@ -34,6 +34,8 @@ mod scene;
 mod sim_impl;
 mod simulation;
 mod system;
+#[cfg(test)]
+mod testutil;
 mod validate;
 
 pub use build::{build, build_from, restore};

@@ -317,15 +317,8 @@ fn pair_time<F: Field, const SHIFTED: bool>(
 #[cfg(test)]
 mod tests {
     use super::{BestPair, Disk, NONE, pair_time};
+    use crate::testutil::lcg;
     use edisks_geometry::{Gravity, NoField, Vec2};
-
-    /// A small deterministic generator (no dependency needed).
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
 
     fn disk(s: &mut u64) -> Disk {
         Disk {
