@@ -225,27 +225,14 @@ pub fn paper_sigma(t: &TwoComponent) -> f64 {
 fn fig10(data: &SweepData) -> Option<Figure> {
     let mut s = Vec::new();
     for (i, l) in lambda::CORRELATION.into_iter().enumerate() {
-        let Some(t) = data
+        // Error bars at every 8th R so that six curves stay readable.
+        let Some((pts, bars)) = data
             .at_lambda(l)
             .and_then(|g| table(g, "vx_correlation.csv"))
+            .and_then(|t| correlation_curve(&t, 8))
         else {
             continue;
         };
-        let (Some(r), Some(c)) = (t.col("R"), t.col("C_normalised")) else {
-            continue;
-        };
-        // Errors of C/C(0) (C(0)'s own error is far smaller), drawn at
-        // every 8th R so that six curves stay readable.
-        let c0 = t
-            .col("C")
-            .and_then(|c| c.first().copied())
-            .unwrap_or(f64::NAN);
-        let err = t.col("C_err").unwrap_or_else(|| vec![f64::NAN; r.len()]);
-        let bars: Vec<(f64, f64, f64)> = (1..r.len())
-            .step_by(8)
-            .map(|k| (r[k], c[k], err[k] / c0))
-            .collect();
-        let pts: Vec<(f64, f64)> = r.into_iter().zip(c).skip(1).collect();
         s.push(Series::xy(lam(l), Kind::Line, i, &pts));
         s.push(Series::new("", Kind::Points, i, bars));
     }
@@ -272,6 +259,27 @@ fn fig10(data: &SweepData) -> Option<Figure> {
         1,
         (1000, 720),
     ))
+}
+
+/// A curve's points and its error bars (x, y, error).
+pub type CurveWithErrors = (Vec<(f64, f64)>, Vec<(f64, f64, f64)>);
+
+/// C/C(0) against R from a `vx_correlation.csv` table (R = 0 left out),
+/// and its errors at every `step`-th R (C(0)'s own error is far smaller;
+/// NaN where the table has no errors); None without R or C_normalised.
+pub fn correlation_curve(t: &Table, step: usize) -> Option<CurveWithErrors> {
+    let (r, c) = (t.col("R")?, t.col("C_normalised")?);
+    let c0 = t
+        .col("C")
+        .and_then(|c| c.first().copied())
+        .unwrap_or(f64::NAN);
+    let err = t.col("C_err").unwrap_or_else(|| vec![f64::NAN; r.len()]);
+    let bars = (1..r.len())
+        .step_by(step)
+        .map(|k| (r[k], c[k], err[k] / c0))
+        .collect();
+    let pts = r.into_iter().zip(c).skip(1).collect();
+    Some((pts, bars))
 }
 
 /// The current averaged over windows of Delta t = N / collision rate.

@@ -8,7 +8,7 @@
 use edisks_observables::TwoComponent;
 
 use super::figure::{Figure, Panel};
-use super::runs_figs::{hole_figure, paper_sigma, pdf_sigma};
+use super::runs_figs::{correlation_curve, hole_figure, paper_sigma, pdf_sigma};
 use super::xy::{Kind, Series, XyPanel};
 use crate::paper::{self, lambda};
 use crate::points_data::SweepData;
@@ -143,26 +143,19 @@ fn flatness_inset(first_colour: usize) -> XyPanel {
 /// rule reads the phase from where the minimum lies against L_x/2, so the
 /// two boxes' curves side by side show why its reading moves with N_w.
 pub fn correlation_across_sizes(main: &SweepData, size: &SweepData) -> Option<Figure> {
-    let curve = |d: &SweepData, l: f64| {
+    // Errors at every 8th R (every 16th in the wider box), as Fig. 10.
+    let curve = |d: &SweepData, l: f64, step: usize| {
         let t = Table::read_opt(&d.at_lambda(l)?.first().dir.join("vx_correlation.csv"))?;
-        let (r, c, e) = (t.col("R")?, t.col("C_normalised")?, t.col("C_err")?);
-        let c0 = t.col("C")?.first().copied()?;
-        Some((r, c, e, c0))
+        correlation_curve(&t, step)
     };
     let widths = [main.width(), size.width()];
     let mut panels = Vec::new();
     for g in &size.groups {
         let mut s = Vec::new();
         for (k, d) in [main, size].into_iter().enumerate() {
-            let Some((r, c, e, c0)) = curve(d, g.lambda) else {
+            let Some((pts, bars)) = curve(d, g.lambda, 8 << k) else {
                 continue;
             };
-            // Errors at every 8th R (every 16th in the wider box), as Fig. 10.
-            let bars: Vec<(f64, f64, f64)> = (1..r.len())
-                .step_by(8 << k)
-                .map(|i| (r[i], c[i], e[i] / c0))
-                .collect();
-            let pts: Vec<(f64, f64)> = r.into_iter().zip(c).skip(1).collect();
             s.push(Series::xy(
                 format!("N_w = {:.0} (L_x/2 = {:.0})", widths[k], widths[k] / 2.0),
                 Kind::Line,
