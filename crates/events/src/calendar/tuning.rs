@@ -70,7 +70,10 @@ impl<T: Copy> CalendarQueue<T> {
     /// expensive; backs off while that does not help.
     #[cold]
     fn check_tuning(&mut self) {
-        self.stats.cost_per_op = self.tuning.cost as f64 / self.tuning.window as f64;
+        // An early check (`check_cost`) comes before the window's end: the
+        // cost is spread over the operations done, not the whole window.
+        let done = (self.tuning.window - self.tuning.countdown).max(1);
+        self.stats.cost_per_op = self.tuning.cost as f64 / done as f64;
         if self.tuning.cost > RETUNE_COST * self.tuning.window {
             self.stats.retunes += 1;
             self.rebuild(self.heads.len());
@@ -86,5 +89,43 @@ impl<T: Copy> CalendarQueue<T> {
     pub(super) fn resize(&mut self, buckets: usize) {
         self.rebuild(buckets);
         self.reset_tuning(false);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::queue::EventQueue;
+
+    #[test]
+    fn an_early_retune_reports_the_cost_of_the_operations_done() {
+        // The statistic divided by the whole window, so a re-tune forced a
+        // tenth of the way in reported a tenth of the cost it acted on.
+        let mut q = CalendarQueue::new();
+        for i in 0..4096u32 {
+            q.push(f64::from(i) * 1e-3, i);
+        }
+        let window = q.tuning.window;
+        let done = window / 10;
+        q.tuning.countdown = window - done;
+        q.tuning.cost = RETUNE_COST * window + 1;
+        q.check_cost();
+        let expected = (RETUNE_COST * window + 1) as f64 / done as f64;
+        assert_eq!(q.stats().cost_per_op, expected);
+        assert_eq!(q.stats().retunes, 1);
+    }
+
+    #[test]
+    fn a_full_window_reports_its_cost_per_operation() {
+        let mut q = CalendarQueue::new();
+        for i in 0..4096u32 {
+            q.push(f64::from(i) * 1e-3, i);
+        }
+        let window = q.tuning.window;
+        q.tuning.countdown = 1;
+        q.tuning.cost = window;
+        q.tick();
+        assert_eq!(q.stats().cost_per_op, 1.0);
+        assert_eq!(q.stats().retunes, 0);
     }
 }
