@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Today's engine against an older one (default: commit 6428d61, the
-# baseline of issue 19) in one run, as ratios. See docs/perf.md, "Session
-# 11: engine candidates, measured".
+# baseline of issue 19) in one run, as ratios. See docs/perf.md, "Sessions
+# 11 and 12: engine candidates, measured".
 #
 #   benches/compare_engines.sh [EVENTS] [ROUNDS]
 #
