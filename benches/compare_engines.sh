@@ -14,7 +14,9 @@
 # Each binary relaxes its own states (paper system 200 collisions per
 # particle at Lambda = 181.8, 250, 666.7; elastic box N = 4000, 20; with
 # BIG=1 also the box at N = 1e6, 2), then the two run EVENTS events from
-# them alternately, ROUNDS times. Printed per case: the median events/s of
+# them alternately, ROUNDS times, the old one first in even rounds and the
+# new one first in odd ones (ABBA: a load drifting within a round favours
+# neither). Printed per case: the median events/s of
 # each, NEW / OLD, and whether the final state hashes agree (they must: a
 # change that keeps the trajectory keeps them).
 set -euo pipefail
@@ -42,7 +44,8 @@ for c in "${cases[@]}"; do
   done
   : >"$dir/old.rates"; : >"$dir/new.rates"
   for ((k = 0; k < rounds; k++)); do
-    for side in old new; do
+    order="old new"; ((k % 2)) && order="new old"
+    for side in $order; do
       bin=$OLD; [[ $side == new ]] && bin=$NEW
       out=$("$bin" run "$kind" "$param" "$dir/$side/$name.json" "$events")
       awk '/events\/s/ {print $1}' <<<"$out" >>"$dir/$side.rates"
