@@ -8,8 +8,9 @@
 //! every override of the sweep file, the study's seed) relaxed for
 //! RELAX_CPP collisions per particle, written as DIR/g<G>.json.
 //!
-//! `observation_cost run DIR G CASE CPP`: restores DIR/g<G>.json and runs
-//! CPP collisions per particle of production inside `measured`, so that
+//! `observation_cost run DIR G CASE CPP [WARM_CPP]`: restores DIR/g<G>.json,
+//! runs WARM_CPP (default 0) collisions per particle of production
+//! unmeasured, then CPP inside `measured`, so that
 //!
 //! ```text
 //! valgrind --tool=callgrind --toggle-collect='*observation_cost*measured*' \
@@ -17,7 +18,10 @@
 //! ```
 //!
 //! counts the production alone (not the restore, not the end-of-run fits
-//! and tables). CASE is `engine` (observer `()`, no sampling: the run with
+//! and tables). A warm-up leaves out what only the first samples pay and a
+//! long production amortises: each accumulator's first blocks allocate the
+//! levels of their blocking (at Lambda = 400, 8 % of the engine's
+//! instructions in the first 20 cpp). CASE is `engine` (observer `()`, no sampling: the run with
 //! no observables), `all` (the point's observables as the study runs them)
 //! or one observable alone with the point's settings for it (`nothing`,
 //! `profiles`, `vx_pdf`, `correlation`, `events`, `time_series`, `surface`,
@@ -93,13 +97,25 @@ fn measured<O: Observer>(sim: &mut dyn Simulation<O>, until_collisions: u64) {
     .expect("production");
 }
 
-/// Runs the production, prints wall time, counters and the state hash.
-fn produce<O: Observer>(case: &str, sim: &mut dyn Simulation<O>, cpp: f64, interval: Option<f64>) {
+/// Runs the production, `warm` collisions per particle of it unmeasured
+/// first, then `cpp` measured; prints wall time, counters and the hash.
+fn produce<O: Observer>(
+    case: &str,
+    sim: &mut dyn Simulation<O>,
+    (warm, cpp): (f64, f64),
+    interval: Option<f64>,
+) {
     let n = sim.info().n as f64;
-    let c0 = sim.counters();
     if let Some(dt) = interval {
         sim.start_observing(dt);
     }
+    let warm_to = sim.counters().collisions + (warm * n).round() as u64;
+    sim.advance(Limits {
+        until_collisions: warm_to,
+        ..Limits::default()
+    })
+    .expect("warm-up");
+    let c0 = sim.counters();
     let t = Instant::now();
     measured(sim, c0.collisions + (cpp * n).round() as u64);
     let wall = t.elapsed().as_secs_f64();
@@ -114,7 +130,8 @@ fn produce<O: Observer>(case: &str, sim: &mut dyn Simulation<O>, cpp: f64, inter
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let usage = "observation_cost prepare DIR RELAX_CPP [G ...] | cases G | run DIR G CASE CPP";
+    let usage =
+        "observation_cost prepare DIR RELAX_CPP [G ...] | cases G | run DIR G CASE CPP [WARM_CPP]";
     match a.get(1).map(String::as_str) {
         Some("prepare") if a.len() >= 4 => {
             let relax: f64 = a[3].parse().expect("relax cpp");
@@ -160,9 +177,10 @@ fn main() {
             }
             println!("{}", on.join(" "));
         }
-        Some("run") if a.len() == 6 => {
+        Some("run") if a.len() == 6 || a.len() == 7 => {
             let g: f64 = a[3].parse().expect("g");
             let (case, cpp): (&str, f64) = (&a[4], a[5].parse().expect("cpp"));
+            let warm: f64 = a.get(6).map_or(0.0, |w| w.parse().expect("warm cpp"));
             let path = Path::new(&a[2]).join(format!("g{}.json", value_text(g)));
             let ck: Checkpoint =
                 serde_json::from_str(&std::fs::read_to_string(&path).expect("run prepare first"))
@@ -171,7 +189,7 @@ fn main() {
             let interval = loaded.file().scene.run.sample_interval;
             if case == "engine" {
                 let mut sim = restore(loaded.resolved(), &ck, ()).expect("restore");
-                return produce(case, sim.as_mut(), cpp, None);
+                return produce(case, sim.as_mut(), (warm, cpp), None);
             }
             let full = &loaded.file().observables;
             let spec = if case == "all" {
@@ -182,7 +200,7 @@ fn main() {
             let obs = Observables::new(&spec, &loaded.info()).expect("spec");
             // As the run driver does: the whole set, events and all.
             let mut sim = restore(loaded.resolved(), &ck, obs).expect("restore");
-            produce(case, sim.as_mut(), cpp, Some(interval));
+            produce(case, sim.as_mut(), (warm, cpp), Some(interval));
         }
         _ => eprintln!("{usage}"),
     }

@@ -8,7 +8,9 @@
 # Relaxes each point RELAX_CPP (default 100) collisions per particle once
 # (kept in DIR), then for each case prints: g, case, instructions of the
 # production (PROD_CPP per particle, default 20), the state hash.
-# CASES="engine all" runs only those cases.
+# CASES="engine all" runs only those cases; WARM=W first runs W cpp of the
+# production unmeasured (same trajectory in every case), so that the count
+# is of the production under way rather than of its start.
 set -e
 dir=${1:?usage: observation_cost.sh DIR [RELAX_CPP [PROD_CPP [G ...]]]}
 relax=${2:-100}
@@ -30,7 +32,7 @@ for g in $gs; do
         out=$dir/cg.$g.$case
         valgrind --tool=callgrind --callgrind-out-file="$out" \
             --toggle-collect='*observation_cost*measured*' \
-            "$bin" run "$dir" "$g" "$case" "$prod" > "$out.txt" 2> "$out.err"
+            "$bin" run "$dir" "$g" "$case" "$prod" ${WARM:-0} > "$out.txt" 2> "$out.err"
         ir=$(sed -n 's/^summary: *//p;s/^totals: *//p' "$out" | head -1)
         hash=$(sed -n 's/.*state hash \([0-9a-f]*\).*/\1/p' "$out.txt")
         echo "$g $case $ir $hash"
