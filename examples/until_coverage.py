@@ -2,13 +2,14 @@
 
     python3 examples/until_coverage.py DIR [REFERENCE]
 
-REFERENCE (default data/paper-100k/points) holds the paper-length runs
+REFERENCE (default: the repository's data/paper-100k/points) holds the paper-length runs
 (1e5 collisions per particle, 1-2 replicas per point) used as the
 reference value of each estimate. Standard library only.
 """
 import glob
 import json
 import math
+import os
 import statistics as st
 import sys
 
@@ -63,7 +64,9 @@ def predicted(pilot, runs):
 
 def main():
     root = sys.argv[1]
-    ref_dir = sys.argv[2] if len(sys.argv) > 2 else "data/paper-100k/points"
+    here = os.path.dirname(os.path.abspath(__file__))
+    default = os.path.join(here, "..", "data", "paper-100k", "points")
+    ref_dir = sys.argv[2] if len(sys.argv) > 2 else default
     print("| Lambda | runs | stopped by | cpp: median (range) | predicted: by error, by 32 blocks |")
     print("|---|---|---|---|---|")
     rows = []
