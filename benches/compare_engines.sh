@@ -16,12 +16,12 @@
 # BIG=1 also the box at N = 1e6, 2), then the two run EVENTS events from
 # them alternately, ROUNDS times, the old one first in even rounds and the
 # new one first in odd ones (ABBA: a load drifting within a round favours
-# neither). Printed per case: the median events/s of
+# neither; give an even ROUNDS). Printed per case: the median events/s of
 # each, NEW / OLD, and whether the final state hashes agree (they must: a
 # change that keeps the trajectory keeps them).
 set -euo pipefail
 events=${1:-2000000}
-rounds=${2:-5}
+rounds=${2:-6}
 target=${CARGO_TARGET_DIR:-target}
 OLD=${OLD:-/work/scratch/wt-6428-target/release/examples/profile}
 NEW=${NEW:-$target/release/examples/profile}

@@ -10,7 +10,7 @@
 # per seed and Lambda with the targets below and a maximum of 60000 cpp.
 # Seeds default to 1-8 (run seeds 101-108: independent of the pilot).
 # Then: python3 examples/until_coverage.py DIR
-# Costs (one core, quiet): pilot ~10 min; per seed ~1 min at 181.8 and
+# Costs (one core at load 3-6): pilot ~10 min; per seed ~1 min at 181.8 and
 # 250, 4-7 min at 666.7. BIN: a release edisks, else built now.
 set -e
 dir=${1:?usage: until_coverage.sh DIR [SEED ...]}

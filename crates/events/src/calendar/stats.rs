@@ -18,7 +18,8 @@ pub struct CalendarStats {
     /// Buckets the cursor has stepped to one at a time (not by a direct
     /// search), in all: mostly empty ones stepped over.
     pub bucket_steps: u64,
-    /// Work units per operation over the last re-tuning window: about one
+    /// Work units per operation over the operations of the last re-tuning
+    /// window, up to its check (early when the work ran high): about one
     /// per entry moved or bucket stepped over, plus heap depths.
     pub cost_per_op: f64,
 }
