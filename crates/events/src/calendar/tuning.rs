@@ -97,14 +97,20 @@ mod tests {
     use super::*;
     use crate::queue::EventQueue;
 
-    #[test]
-    fn an_early_retune_reports_the_cost_of_the_operations_done() {
-        // The statistic divided by the whole window, so a re-tune forced a
-        // tenth of the way in reported a tenth of the cost it acted on.
+    /// A queue of 4096 entries spread evenly, its window freshly set.
+    fn spread_queue() -> CalendarQueue<u32> {
         let mut q = CalendarQueue::new();
         for i in 0..4096u32 {
             q.push(f64::from(i) * 1e-3, i);
         }
+        q
+    }
+
+    #[test]
+    fn an_early_retune_reports_the_cost_of_the_operations_done() {
+        // The statistic divided by the whole window, so a re-tune forced a
+        // tenth of the way in reported a tenth of the cost it acted on.
+        let mut q = spread_queue();
         let window = q.tuning.window;
         let done = window / 10;
         q.tuning.countdown = window - done;
@@ -117,10 +123,7 @@ mod tests {
 
     #[test]
     fn a_full_window_reports_its_cost_per_operation() {
-        let mut q = CalendarQueue::new();
-        for i in 0..4096u32 {
-            q.push(f64::from(i) * 1e-3, i);
-        }
+        let mut q = spread_queue();
         let window = q.tuning.window;
         q.tuning.countdown = 1;
         q.tuning.cost = window;
