@@ -18,7 +18,17 @@ if ! "$venv/bin/python" -c "import ase, ovito" 2>/dev/null; then
     python3 -m venv "$venv" 2>/dev/null || {
         apt-get install -y -q python3-venv > /dev/null && python3 -m venv "$venv"
     }
-    "$venv/bin/pip" install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+    # The venv takes ~0.9 GB (OVITO 259 MB, PySide6 246 MB, SciPy for
+    # ASE 113 MB), and pip unpacks the wheels beside it: a wheel cache would
+    # hold them a second time. One CI run ran out of disk here: say so
+    # plainly when the disk is too small.
+    need_mb=1500
+    free_mb=$(df -Pm target | awk 'NR == 2 { print $4 }')
+    if [ "$free_mb" -lt "$need_mb" ]; then
+        echo "tests/python/run.sh: $free_mb MB free under target/, ASE and OVITO need about $need_mb MB" >&2
+    fi
+    "$venv/bin/pip" install --quiet --no-cache-dir --disable-pip-version-check \
+        -r tests/python/requirements.txt
 fi
 work=target/python-check
 rm -rf "$work" && mkdir -p "$work"
