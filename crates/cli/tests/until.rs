@@ -89,7 +89,56 @@ fn a_loose_target_stops_by_accuracy_and_resumes_to_the_same_stop() {
         (0.01 * m["value"].as_f64().unwrap()).max(1e-3)
     );
 
-    // Killed in production, continued: the same stop, the same results.
+    // until.csv: every check, each estimate as the rule judged it; the run
+    // stopped at the first check past the minimum where all were met, and
+    // the last check is the summary's verdict.
+    let log = std::fs::read_to_string(dir.join("reference/until.csv")).unwrap();
+    let mut lines = log.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "collisions,collisions_per_particle,time,name,value,error,target,plateau_check,block_size,blocks,met"
+        )
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let checks: Vec<&[Vec<&str>]> = rows.chunks(2).collect();
+    assert!(checks.len() >= 2, "{} checks", checks.len());
+    let n = 80.0;
+    for (k, check) in checks.iter().enumerate() {
+        assert_eq!((check[0][3], check[1][3]), ("a_max", "mu"), "check {k}");
+        assert_eq!(check[0][0], check[1][0], "check {k}");
+        let cpp = check[0][0].parse::<f64>().unwrap() / n;
+        let all_met = check.iter().all(|r| r[10] == "1");
+        let last = k + 1 == checks.len();
+        assert_eq!(
+            all_met && cpp >= 200.0,
+            last,
+            "check {k} at {cpp} cpp: {check:?}"
+        );
+    }
+    let final_check = checks.last().unwrap();
+    assert_eq!(
+        final_check[0][0].parse::<f64>().unwrap() / n,
+        s["collisions_per_particle"].as_f64().unwrap()
+    );
+    for r in final_check.iter() {
+        let e = &u["estimates"][r[3]];
+        assert_eq!(r[4].parse::<f64>().ok(), e["value"].as_f64(), "{r:?}");
+        assert_eq!(r[5].parse::<f64>().ok(), e["error"].as_f64(), "{r:?}");
+        assert_eq!(r[6].parse::<f64>().ok(), e["target"].as_f64(), "{r:?}");
+        assert_eq!(r[7], e["plateau_check"], "{r:?}");
+        assert_eq!(r[9].parse::<u64>().ok(), e["blocks"].as_u64(), "{r:?}");
+    }
+    assert!(
+        s["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f == "until.csv")
+    );
+
+    // Killed in production, continued: the same stop, the same results
+    // (until.csv among them, byte for byte).
     let out = dir.join("killed");
     let child = spawn(
         &dir,

@@ -25,6 +25,7 @@ use crate::run_file::{self, Mark, Phase, RunStateRef, StoppedBy};
 use crate::scene_file::{self, LoadedScene, SceneFile};
 use crate::summary::{self, Inputs, Summary, UntilReport};
 use crate::trajectory::Trajectory;
+use crate::until_log::{UNTIL_LOG, UntilLog};
 
 /// Events per chunk: small enough for a responsive progress bar and Ctrl-C,
 /// large enough that the per-call cost vanishes.
@@ -110,6 +111,7 @@ pub fn run_new(
         monitor,
         warned: false,
         trajectory: None,
+        until_log: None,
         goals: goals(loaded.file()),
         stopped_by: None,
         _lock: lock,
@@ -244,9 +246,22 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         (Some(spec), Some(mark)) => Some(Trajectory::resume(dir, spec, mark)?),
         _ => None,
     };
+    let goals = goals(&state.scene);
+    let until_log = match state.until_log {
+        Some(mark) => Some(UntilLog::resume(dir, mark)?),
+        // A checkpoint from before the log, in production: the log starts
+        // here.
+        None if !goals.is_empty() && state.phase == Phase::Production => {
+            monitor.note(&format!(
+                "{UNTIL_LOG} starts at this resume: the checkpoint is older than the log"
+            ));
+            Some(UntilLog::create(dir)?)
+        }
+        None => None,
+    };
     let driver = Driver {
         sim,
-        goals: goals(&state.scene),
+        goals,
         stopped_by: state.stopped_by,
         scene: state.scene,
         scene_path: state.scene_path,
@@ -262,6 +277,7 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         monitor,
         warned: false,
         trajectory,
+        until_log,
         _lock: lock,
     };
     driver.go()
@@ -333,6 +349,8 @@ struct Driver<'m> {
     monitor: &'m mut dyn Monitor,
     warned: bool,
     trajectory: Option<Trajectory>,
+    /// `run.until`'s log of its checks (with `run.until`, from production).
+    until_log: Option<UntilLog>,
     /// `run.until`'s estimates and their tolerances (empty without it).
     goals: Vec<(String, Tolerance)>,
     /// What ended production (with `run.until` only).
@@ -375,7 +393,7 @@ impl Driver<'_> {
                     };
                     if ended || self.sim.counters().collisions >= until_collisions {
                         self.end_production(StoppedBy::Length);
-                    } else if stop == Stop::Events && self.accuracy_reached() {
+                    } else if stop == Stop::Events && self.accuracy_reached()? {
                         // Only at chunk boundaries (a multiple of CHUNK
                         // events since the start of the run): the same
                         // points in a continued run, so the same stop.
@@ -452,24 +470,24 @@ impl Driver<'_> {
 
     /// The stop rule by accuracy: past the minimum length, every named
     /// estimate within its error on a plateau. A pure function of the
-    /// simulated state.
-    fn accuracy_reached(&self) -> bool {
+    /// simulated state; each check goes to the log, also below the minimum.
+    fn accuracy_reached(&mut self) -> Result<bool> {
         if self.goals.is_empty() {
-            return false;
+            return Ok(false);
         }
-        let run = &self.scene.scene.run;
         let start = self.production_start.expect("production has a start");
         let collisions = self.sim.counters().collisions - start.counters.collisions;
-        if run
+        let elapsed = self.sim.time() - start.time;
+        let verdicts = self.verdicts();
+        if let Some(log) = &mut self.until_log {
+            log.write(collisions, self.info.n, elapsed, &verdicts)?;
+        }
+        let run = &self.scene.scene.run;
+        let short = run
             .until_min_collisions_per_particle
             .is_some_and(|c| collisions < (c * self.n()).round() as u64)
-            || run
-                .until_min_time
-                .is_some_and(|t| self.sim.time() - start.time < t)
-        {
-            return false;
-        }
-        self.verdicts().iter().all(|(_, v)| v.met)
+            || run.until_min_time.is_some_and(|t| elapsed < t);
+        Ok(!short && verdicts.iter().all(|(_, v)| v.met))
     }
 
     /// Each named estimate judged now.
@@ -500,6 +518,9 @@ impl Driver<'_> {
         self.sim
             .start_observing(self.scene.scene.run.sample_interval);
         self.phase = Phase::Production;
+        if !self.goals.is_empty() {
+            self.until_log = Some(UntilLog::create(&self.dir)?);
+        }
         if let Some(spec) = &self.scene.output.trajectory {
             self.trajectory = Some(Trajectory::create(&self.dir, spec)?);
             self.write_frame(start.time)?;
@@ -507,9 +528,16 @@ impl Driver<'_> {
         Ok(())
     }
 
-    /// The trajectory's file name, once it exists.
-    fn trajectory_file(&self) -> Option<String> {
-        self.trajectory.as_ref().map(|t| t.file_name().to_string())
+    /// The files written as production goes (the trajectory, the stop
+    /// rule's log), once they exist.
+    fn appended_files(&self) -> Vec<String> {
+        let trajectory = self.trajectory.as_ref().map(|t| t.file_name());
+        let log = self.until_log.as_ref().map(|_| UNTIL_LOG);
+        trajectory
+            .into_iter()
+            .chain(log)
+            .map(String::from)
+            .collect()
     }
 
     /// The time of the next frame (infinite without a trajectory).
@@ -568,6 +596,10 @@ impl Driver<'_> {
             Some(t) => Some(t.sync()?),
             None => None,
         };
+        let until_log = match &mut self.until_log {
+            Some(l) => Some(l.sync()?),
+            None => None,
+        };
         // The disks go to the file's binary part straight from this copy;
         // the rest (observables by reference) to its JSON header.
         let mut engine = self.sim.checkpoint();
@@ -587,6 +619,7 @@ impl Driver<'_> {
             observables: self.sim.observer(),
             stopped_by: self.stopped_by,
             trajectory,
+            until_log,
         };
         let header = match run_file::encode_run_header(&state) {
             Ok(header) => header,
@@ -637,7 +670,7 @@ impl Driver<'_> {
 
     fn interrupt(mut self, stop: StopRequest) -> Result<Outcome> {
         let saved = self.write_checkpoint()?;
-        let mut files: Vec<String> = self.trajectory_file().into_iter().collect();
+        let mut files = self.appended_files();
         if saved {
             files.push(CHECKPOINT.to_string());
         }
@@ -689,7 +722,7 @@ impl Driver<'_> {
         drop(state);
         let saved = self.write_checkpoint()?;
         let mut files: Vec<String> = staging.names().to_vec();
-        files.extend(self.trajectory_file());
+        files.extend(self.appended_files());
         if saved {
             files.push(CHECKPOINT.to_string());
         }

@@ -31,6 +31,7 @@
 //! # Ok::<(), edisks_run::RunError>(())
 //! ```
 
+mod append;
 mod checksum;
 pub mod ckfile;
 pub mod configuration;
@@ -46,6 +47,7 @@ pub mod run_file;
 mod scene_file;
 pub mod summary;
 pub mod trajectory;
+pub mod until_log;
 pub mod xyz;
 
 #[cfg(test)]

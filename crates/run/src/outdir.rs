@@ -9,6 +9,7 @@ use crate::envelope::{tmp_path, write_atomic_with};
 use crate::error::{Result, RunError, input};
 use crate::scene_file::SceneFile;
 use crate::trajectory::{TRAJECTORY_LAMMPS, TRAJECTORY_XYZ};
+use crate::until_log::UNTIL_LOG;
 
 /// The checkpoint of a run (binary: see [`crate::ckfile`]).
 pub const CHECKPOINT: &str = "checkpoint.bin";
@@ -73,6 +74,7 @@ pub fn prepare_fresh(dir: &Path, force: bool) -> Result<()> {
         FINAL_XYZ,
         TRAJECTORY_XYZ,
         TRAJECTORY_LAMMPS,
+        UNTIL_LOG,
     ]
     .iter()
     .map(|s| s.to_string())

@@ -19,6 +19,7 @@ use crate::envelope::{self, decode, decode_value};
 use crate::error::{Result, RunError, input};
 use crate::scene_file::SceneFile;
 use crate::trajectory::TrajectoryMark;
+use crate::until_log::UntilLogMark;
 
 /// Format tag of a run checkpoint (the binary file's tag; the JSON
 /// envelope's of the earlier DIR/checkpoint.json).
@@ -103,6 +104,10 @@ pub struct RunState {
     /// production).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<TrajectoryMark>,
+    /// How far `run.until`'s log had got (absent without `run.until`,
+    /// before production, or in a checkpoint older than the log).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_log: Option<UntilLogMark>,
 }
 
 /// [`RunState`] by reference, to write without copying the observables.
@@ -139,6 +144,9 @@ pub struct RunStateRef<'a> {
     /// See [`RunState`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<TrajectoryMark>,
+    /// See [`RunState`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub until_log: Option<UntilLogMark>,
 }
 
 /// The JSON header of a run checkpoint, checked to read back (a
@@ -476,6 +484,10 @@ mod tests {
                 frames: 3,
                 bytes: 99,
             }),
+            until_log: Some(UntilLogMark {
+                checks: 4,
+                bytes: 512,
+            }),
         };
         let header = encode_run_header(&state).unwrap();
         let path = temp(&format!("checkpoint-{tc}.bin"));
@@ -499,6 +511,7 @@ mod tests {
             );
             assert_eq!(back.program_version, "9.9.9");
             assert_eq!(back.trajectory.map(|t| t.frames), Some(3));
+            assert_eq!(back.until_log.map(|t| t.checks), Some(4));
             assert_eq!(back.stopped_by, Some(StoppedBy::Accuracy));
         }
     }
@@ -523,6 +536,7 @@ mod tests {
             observables: &back.observables,
             stopped_by: back.stopped_by,
             trajectory: back.trajectory,
+            until_log: back.until_log,
         })
         .unwrap();
         let keys = |v: &Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();

@@ -8,17 +8,17 @@
 //! trajectory: nothing happens at a stop but the clock), so positions are
 //! those at t_k, not the delayed per-disk states. A checkpoint records the
 //! frames written and the file's length after them; a resume cuts the file
-//! back to that length, and the frames after it are written again, equal.
+//! back to that length ([`crate::append`]), and the frames after it are
+//! written again, equal.
 
-use std::fs::{File, OpenOptions};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use edisks_engine::SystemInfo;
 use edisks_geometry::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, RunError, input};
+use crate::append::Appended;
+use crate::error::Result;
 use crate::xyz;
 
 /// `[output.trajectory]`: off unless present.
@@ -96,25 +96,18 @@ impl TrajectorySpec {
 #[derive(Debug)]
 pub struct Trajectory {
     spec: TrajectorySpec,
-    path: PathBuf,
-    file: File,
-    mark: TrajectoryMark,
+    file: Appended,
+    frames: u64,
 }
 
 impl Trajectory {
     /// Starts the trajectory of a new production phase in `dir`.
     pub fn create(dir: &Path, spec: &TrajectorySpec) -> Result<Self> {
-        let path = dir.join(spec.format.file_name());
-        let file = File::create(&path)
-            .map_err(|e| RunError::io(format!("creating {}", path.display()), e))?;
+        let file = Appended::create(&dir.join(spec.format.file_name()))?;
         Ok(Trajectory {
             spec: spec.clone(),
-            path,
             file,
-            mark: TrajectoryMark {
-                frames: 0,
-                bytes: 0,
-            },
+            frames: 0,
         })
     }
 
@@ -122,43 +115,17 @@ impl Trajectory {
     /// written after the checkpoint are cut off (they will be again).
     pub fn resume(dir: &Path, spec: &TrajectorySpec, mark: TrajectoryMark) -> Result<Self> {
         let path = dir.join(spec.format.file_name());
-        let file = OpenOptions::new().write(true).open(&path).map_err(|e| {
-            input(format!(
-                "{}: cannot reopen the trajectory to continue it: {e}",
-                path.display()
-            ))
-        })?;
-        let len = file
-            .metadata()
-            .map_err(|e| RunError::io(format!("reading {}", path.display()), e))?
-            .len();
-        if len < mark.bytes {
-            return Err(input(format!(
-                "{}: {len} bytes, shorter than the {} the checkpoint recorded ({} frames): \
-                 frames were lost; start afresh with --force",
-                path.display(),
-                mark.bytes,
-                mark.frames
-            )));
-        }
-        file.set_len(mark.bytes)
-            .map_err(|e| RunError::io(format!("truncating {}", path.display()), e))?;
-        let mut t = Trajectory {
+        let file = Appended::resume(&path, mark.bytes, &format!("{} frames", mark.frames))?;
+        Ok(Trajectory {
             spec: spec.clone(),
-            path,
             file,
-            mark,
-        };
-        use std::io::Seek;
-        t.file
-            .seek(std::io::SeekFrom::End(0))
-            .map_err(|e| RunError::io(format!("seeking {}", t.path.display()), e))?;
-        Ok(t)
+            frames: mark.frames,
+        })
     }
 
     /// The time of the next frame for a production that started at `start`.
     pub fn next_time(&self, start: f64) -> f64 {
-        start + self.mark.frames as f64 * self.spec.interval
+        start + self.frames as f64 * self.spec.interval
     }
 
     /// Appends the next frame: the disks at `time`, x wrapped, with their
@@ -174,30 +141,22 @@ impl Trajectory {
         let shown = unwrap(info, positions, images, self.spec.wrap);
         let text = match self.spec.format {
             TrajectoryFormat::Extxyz => xyz::frame(info, time, &shown, velocities),
-            TrajectoryFormat::Lammps => lammps_frame(
-                info,
-                self.mark.frames,
-                time,
-                &shown,
-                velocities,
-                self.spec.wrap,
-            ),
+            TrajectoryFormat::Lammps => {
+                lammps_frame(info, self.frames, time, &shown, velocities, self.spec.wrap)
+            }
         };
-        self.file
-            .write_all(text.as_bytes())
-            .map_err(|e| RunError::io(format!("writing {}", self.path.display()), e))?;
-        self.mark.frames += 1;
-        self.mark.bytes += text.len() as u64;
+        self.file.append(text.as_bytes())?;
+        self.frames += 1;
         Ok(())
     }
 
     /// Makes the frames so far durable and returns how far they go (for a
     /// checkpoint, which must never claim more than is on disk).
     pub fn sync(&mut self) -> Result<TrajectoryMark> {
-        self.file
-            .sync_data()
-            .map_err(|e| RunError::io(format!("writing {}", self.path.display()), e))?;
-        Ok(self.mark)
+        Ok(TrajectoryMark {
+            frames: self.frames,
+            bytes: self.file.sync()?,
+        })
     }
 
     /// The file name in the run's folder.
