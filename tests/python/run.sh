@@ -19,12 +19,12 @@ if ! "$venv/bin/python" -c "import ase, ovito" 2>/dev/null; then
         apt-get install -y -q python3-venv > /dev/null && python3 -m venv "$venv"
     }
     # The venv takes ~0.9 GB (OVITO 259 MB, PySide6 246 MB, SciPy for
-    # ASE 113 MB), and pip unpacks the wheels beside it: a wheel cache would
-    # hold them a second time. One CI run ran out of disk here: say so
-    # plainly when the disk is too small.
+    # ASE 113 MB), and pip downloads ~0.3 GB of wheels into $TMPDIR on the
+    # way: a wheel cache would keep them. One CI run ran out of disk here:
+    # say so plainly when the disk is too small (a warning only).
     need_mb=1500
-    free_mb=$(df -Pm target | awk 'NR == 2 { print $4 }')
-    if [ "$free_mb" -lt "$need_mb" ]; then
+    free_mb=$(df -Pm target 2> /dev/null | awk 'NR == 2 { print $4 }') || free_mb=
+    if [ -n "$free_mb" ] && [ "$free_mb" -lt "$need_mb" ]; then
         echo "tests/python/run.sh: $free_mb MB free under target/, ASE and OVITO need about $need_mb MB" >&2
     fi
     "$venv/bin/pip" install --quiet --no-cache-dir --disable-pip-version-check \

@@ -151,6 +151,34 @@ fn a_loose_target_stops_by_accuracy_and_resumes_to_the_same_stop() {
 }
 
 #[test]
+fn a_resume_whose_until_log_is_gone_starts_a_new_one_that_ends_as_the_reference() {
+    let dir = scratch("until-log-gone");
+    let scene = scenes_dir().join("ihshg.toml");
+    let scene = scene.to_str().unwrap();
+    ok(&run(&dir, &args(scene, "reference", &["-q"])));
+    let out = dir.join("killed");
+    let child = spawn(
+        &dir,
+        &args(scene, "killed", &["--checkpoint-seconds", "0", "-q"]),
+    );
+    kill_in_production(child, &out);
+    std::fs::remove_file(out.join("until.csv")).unwrap();
+    let line = ok(&run(&dir, &["--resume", "killed", "-q"]));
+    assert!(line.contains("(stopped by accuracy)"), "{line}");
+    // The log (a diagnostic) starts again at the resume: a header, then the
+    // reference's checks from there on, the same bytes.
+    let reference = std::fs::read_to_string(dir.join("reference/until.csv")).unwrap();
+    let resumed = std::fs::read_to_string(out.join("until.csv")).unwrap();
+    let (head, rows) = resumed.split_once('\n').unwrap();
+    assert!(reference.starts_with(&format!("{head}\n")), "{head}");
+    assert!(!rows.is_empty() && reference.ends_with(rows), "{resumed}");
+    assert_eq!(
+        summary_without_wall_time(&dir.join("reference")),
+        summary_without_wall_time(&out)
+    );
+}
+
+#[test]
 fn a_target_out_of_reach_stops_at_the_maximum_length() {
     let dir = scratch("until-length");
     let scene = scenes_dir().join("ihshg.toml");

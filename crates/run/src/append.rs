@@ -28,14 +28,19 @@ impl Appended {
         })
     }
 
-    /// Reopens `path` where a checkpoint left it, `bytes` long; `what`
-    /// names the checkpoint's count for the error of a file found shorter
-    /// (e.g. "3 frames": then something was lost, and the run must start
-    /// afresh).
-    pub(crate) fn resume(path: &Path, bytes: u64, what: &str) -> Result<Self> {
+    /// Reopens `path` where a checkpoint left it, `bytes` long, after
+    /// `count` `units` (e.g. 3 "frames"); `noun` names the file in errors
+    /// ("the trajectory"). A file found shorter lost some of them: the run
+    /// must start afresh.
+    pub(crate) fn resume(
+        path: &Path,
+        bytes: u64,
+        noun: &str,
+        (count, units): (u64, &str),
+    ) -> Result<Self> {
         let mut file = OpenOptions::new().write(true).open(path).map_err(|e| {
             input(format!(
-                "{}: cannot reopen it to continue it: {e}",
+                "{}: cannot reopen {noun} to continue it: {e}",
                 path.display()
             ))
         })?;
@@ -45,8 +50,8 @@ impl Appended {
             .len();
         if len < bytes {
             return Err(input(format!(
-                "{}: {len} bytes, shorter than the {bytes} the checkpoint recorded ({what}): \
-                 they were lost; start afresh with --force",
+                "{}: {len} bytes, shorter than the {bytes} the checkpoint recorded \
+                 ({count} {units}): {units} were lost; start afresh with --force",
                 path.display(),
             )));
         }
@@ -94,13 +99,19 @@ mod tests {
         let mark = a.sync().unwrap();
         a.append(b"2\n").unwrap();
         drop(a);
-        let mut a = Appended::resume(&path, mark, "1 row").unwrap();
+        let mut a = Appended::resume(&path, mark, "the log", (1, "rows")).unwrap();
         a.append(b"2'\n").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "head\n1\n2'\n");
         assert_eq!(a.sync().unwrap(), 10);
         std::fs::write(&path, b"head").unwrap();
-        let e = Appended::resume(&path, mark, "1 row").unwrap_err();
-        assert!(e.is_input() && e.to_string().contains("(1 row)"), "{e}");
+        let e = Appended::resume(&path, mark, "the log", (1, "rows")).unwrap_err();
+        assert!(
+            e.is_input() && e.to_string().contains("(1 rows): rows were lost"),
+            "{e}"
+        );
+        std::fs::remove_file(&path).unwrap();
+        let e = Appended::resume(&path, mark, "the log", (1, "rows")).unwrap_err();
+        assert!(e.to_string().contains("cannot reopen the log"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -247,17 +247,21 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         _ => None,
     };
     let goals = goals(&state.scene);
-    let until_log = match state.until_log {
-        Some(mark) => Some(UntilLog::resume(dir, mark)?),
-        // A checkpoint from before the log, in production: the log starts
-        // here.
+    let until_log = match state.until_log.map(|mark| UntilLog::resume(dir, mark)) {
+        Some(log) => log?,
+        None => None,
+    };
+    // A checkpoint from before the log, or the log deleted, in production:
+    // the log (a diagnostic) starts here rather than the run being lost.
+    let until_log = match until_log {
         None if !goals.is_empty() && state.phase == Phase::Production => {
             monitor.note(&format!(
-                "{UNTIL_LOG} starts at this resume: the checkpoint is older than the log"
+                "{UNTIL_LOG} starts at this resume: the checkpoint is older than the log, \
+                 or the file is gone"
             ));
             Some(UntilLog::create(dir)?)
         }
-        None => None,
+        log => log,
     };
     let driver = Driver {
         sim,
@@ -393,7 +397,7 @@ impl Driver<'_> {
                     };
                     if ended || self.sim.counters().collisions >= until_collisions {
                         self.end_production(StoppedBy::Length);
-                    } else if stop == Stop::Events && self.accuracy_reached()? {
+                    } else if stop == Stop::Events && self.check_accuracy()? {
                         // Only at chunk boundaries (a multiple of CHUNK
                         // events since the start of the run): the same
                         // points in a continued run, so the same stop.
@@ -469,9 +473,10 @@ impl Driver<'_> {
     }
 
     /// The stop rule by accuracy: past the minimum length, every named
-    /// estimate within its error on a plateau. A pure function of the
-    /// simulated state; each check goes to the log, also below the minimum.
-    fn accuracy_reached(&mut self) -> Result<bool> {
+    /// estimate within its error on a plateau. The decision is a pure
+    /// function of the simulated state; each check goes to the log, also
+    /// below the minimum.
+    fn check_accuracy(&mut self) -> Result<bool> {
         if self.goals.is_empty() {
             return Ok(false);
         }

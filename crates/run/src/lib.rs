@@ -5,8 +5,9 @@
 //! every error, all validation of a run's input, the relaxation/production
 //! driver with progress, stop and checkpoint callbacks ([`Monitor`]), and
 //! the output files: summary.json, CSV tables, final.xyz, state.json (a
-//! checksummed JSON envelope) and checkpoint.bin (a checksummed binary
-//! file; the checkpoint.json of earlier versions is still read).
+//! checksummed JSON envelope), checkpoint.bin (a checksummed binary
+//! file; the checkpoint.json of earlier versions is still read), and the
+//! files production appends to (the trajectory, `run.until`'s until.csv).
 //!
 //! Guarantees: a scene is resolved and validated once, in [`load`] (or
 //! [`validate`] for one already typed), by the engine's `Scene::resolve`,

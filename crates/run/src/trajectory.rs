@@ -8,8 +8,8 @@
 //! trajectory: nothing happens at a stop but the clock), so positions are
 //! those at t_k, not the delayed per-disk states. A checkpoint records the
 //! frames written and the file's length after them; a resume cuts the file
-//! back to that length ([`crate::append`]), and the frames after it are
-//! written again, equal.
+//! back to that length (append.rs), and the frames after it are written
+//! again, equal.
 
 use std::path::Path;
 
@@ -115,7 +115,8 @@ impl Trajectory {
     /// written after the checkpoint are cut off (they will be again).
     pub fn resume(dir: &Path, spec: &TrajectorySpec, mark: TrajectoryMark) -> Result<Self> {
         let path = dir.join(spec.format.file_name());
-        let file = Appended::resume(&path, mark.bytes, &format!("{} frames", mark.frames))?;
+        let frames = (mark.frames, "frames");
+        let file = Appended::resume(&path, mark.bytes, "the trajectory", frames)?;
         Ok(Trajectory {
             spec: spec.clone(),
             file,

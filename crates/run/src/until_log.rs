@@ -12,9 +12,11 @@
 //! `blocks`, `met` (1 or 0). Checks below the rule's minimum length are
 //! logged too; the rule does not stop there.
 //!
-//! A resume cuts the file back to the checkpoint's length
-//! ([`crate::append`]): the checks after it come again, equal, so a
-//! resumed run's log is byte for byte the one of a run never stopped.
+//! A resume cuts the file back to the checkpoint's length (append.rs):
+//! the checks after it come again, equal, so a resumed run's log is byte
+//! for byte the one of a run never stopped. The log is a diagnostic, not
+//! a result: where it cannot continue (a checkpoint older than the log, or
+//! the file deleted), the resume notes it and the log starts afresh there.
 
 use std::fmt::Write;
 use std::path::Path;
@@ -55,14 +57,19 @@ impl UntilLog {
         Ok(UntilLog { file, checks: 0 })
     }
 
-    /// Reopens the log in `dir` where a checkpoint left it.
-    pub(crate) fn resume(dir: &Path, mark: UntilLogMark) -> Result<Self> {
-        let what = format!("{} checks", mark.checks);
-        let file = Appended::resume(&dir.join(UNTIL_LOG), mark.bytes, &what)?;
-        Ok(UntilLog {
+    /// Reopens the log in `dir` where a checkpoint left it (`None`: none
+    /// is there to continue).
+    pub(crate) fn resume(dir: &Path, mark: UntilLogMark) -> Result<Option<Self>> {
+        let path = dir.join(UNTIL_LOG);
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let checks = (mark.checks, "checks");
+        let file = Appended::resume(&path, mark.bytes, "the stop rule's log", checks)?;
+        Ok(Some(UntilLog {
             file,
             checks: mark.checks,
-        })
+        }))
     }
 
     /// Appends one check: `collisions` since production began among `n`
@@ -74,7 +81,7 @@ impl UntilLog {
         time: f64,
         verdicts: &[(String, Verdict)],
     ) -> Result<()> {
-        let cpp = collisions as f64 / n.max(1) as f64;
+        let cpp = collisions as f64 / n as f64;
         let mut text = String::new();
         for (name, v) in verdicts {
             let _ = writeln!(
