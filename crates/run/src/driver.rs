@@ -247,8 +247,8 @@ pub fn resume(dir: &Path, opts: &Options, monitor: &mut dyn Monitor) -> Result<O
         _ => None,
     };
     let goals = goals(&state.scene);
-    let until_log = match state.until_log.map(|mark| UntilLog::resume(dir, mark)) {
-        Some(log) => log?,
+    let until_log = match state.until_log {
+        Some(mark) => UntilLog::resume(dir, mark)?,
         None => None,
     };
     // A checkpoint from before the log, or the log deleted, in production:
