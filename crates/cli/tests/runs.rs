@@ -79,6 +79,29 @@ fn a_run_writes_summary_tables_snapshot_and_state() {
     );
     assert_eq!(s["total"]["collisions"], 6600);
     assert_eq!(s["seed"], 7);
+    // Every blocked error has its plateau test beside it, and only those.
+    let checks = s["error_checks"].as_object().expect("error_checks");
+    assert!(
+        checks.contains_key("a_max") && checks.contains_key("mu"),
+        "{checks:?}"
+    );
+    for (name, c) in checks {
+        let error = match &s["errors"][name] {
+            Value::Null => &s["estimates"][name]["error"],
+            e => e,
+        };
+        assert!(error.is_number(), "{name}: a check without an error");
+        let check = c["plateau_check"].as_str().unwrap();
+        let names = [
+            "no_block_size",
+            "too_few_blocks",
+            "still_growing",
+            "few_blocks_high",
+            "reached",
+        ];
+        assert!(names.contains(&check), "{name}: {check}");
+        assert!(c["block_size"].as_u64().unwrap() >= 1, "{name}: {c}");
+    }
     for f in s["files"].as_array().unwrap() {
         assert!(
             o.join(f.as_str().unwrap()).is_file(),

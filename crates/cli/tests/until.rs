@@ -76,6 +76,11 @@ fn a_loose_target_stops_by_accuracy_and_resumes_to_the_same_stop() {
             ),
         };
         assert_eq!(reported, (Some(value), Some(error)), "{name}");
+        // The summary's own check of that error is the verdict's.
+        let c = &s["error_checks"][name];
+        for key in ["plateau_check", "block_size", "blocks"] {
+            assert_eq!(c[key], e[key], "{name}: {key}");
+        }
     }
     // a_max: relative only; mu: the looser of 1% and 1e-3.
     let a = &u["estimates"]["a_max"];

@@ -23,7 +23,7 @@ use crate::monitor::{Monitor, Status, StopRequest};
 use crate::outdir::{self, CHECKPOINT, FINAL_XYZ, LEGACY_CHECKPOINT, STATE, SUMMARY, Staging};
 use crate::run_file::{self, Mark, Phase, RunStateRef, StoppedBy};
 use crate::scene_file::{self, LoadedScene, SceneFile};
-use crate::summary::{self, Inputs, Summary, UntilReport};
+use crate::summary::{self, ErrorCheck, Inputs, Summary, UntilReport};
 use crate::trajectory::Trajectory;
 use crate::until_log::{UNTIL_LOG, UntilLog};
 
@@ -666,6 +666,10 @@ impl Driver<'_> {
             wall_seconds: self.wall_seconds(),
             production_wall_seconds: self.production_wall,
             estimates: obs.estimates(),
+            error_checks: Observables::assessable(&self.scene.observables, &self.info)
+                .into_iter()
+                .filter_map(|name| Some((name.to_string(), ErrorCheck::new(&obs.assess(name)?))))
+                .collect(),
             audit: self.sim.audit(),
             files,
             until: (!self.goals.is_empty())

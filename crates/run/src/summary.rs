@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use edisks_engine::{Audit, Counters, Ledger};
-use edisks_observables::{Estimate, Verdict};
+use edisks_observables::{Assessment, Estimate, Verdict};
 use serde::Serialize;
 
 use crate::error::Result;
@@ -84,6 +84,11 @@ pub struct Summary {
     pub errors: BTreeMap<String, Option<f64>>,
     /// Every other estimate of the observables.
     pub estimates: BTreeMap<String, EstimateJson>,
+    /// What the plateau test says of each blocked error above (those
+    /// `run.until` may name), whether or not the run stops by accuracy:
+    /// an error whose blocking has not reached a plateau is a lower bound.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub error_checks: BTreeMap<String, ErrorCheck>,
     /// The stop rule by accuracy, with `run.until` only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub until: Option<UntilReport>,
@@ -117,6 +122,29 @@ pub struct EstimateJson {
     pub value: Option<f64>,
     /// Its standard error.
     pub error: Option<f64>,
+}
+
+/// The plateau test of one blocked error, as the stop rule would read it.
+#[derive(Debug, Serialize)]
+pub struct ErrorCheck {
+    /// `reached`, or the first condition that failed (as
+    /// [`UntilEstimate::plateau_check`]).
+    pub plateau_check: &'static str,
+    /// Samples per block the error was read at.
+    pub block_size: u64,
+    /// Blocks at that size.
+    pub blocks: u64,
+}
+
+impl ErrorCheck {
+    /// The check of `a`.
+    pub fn new(a: &Assessment) -> Self {
+        ErrorCheck {
+            plateau_check: a.check.name(),
+            block_size: a.block_size,
+            blocks: a.blocks,
+        }
+    }
 }
 
 /// `run.until` at the end of the run: what ended it, and each named
@@ -233,6 +261,8 @@ pub struct Inputs<'a> {
     pub production_wall_seconds: f64,
     /// The observables' estimates.
     pub estimates: BTreeMap<String, Estimate>,
+    /// The plateau test of each blocked error (name -> check).
+    pub error_checks: BTreeMap<String, ErrorCheck>,
     /// The final audit.
     pub audit: Audit,
     /// Files written.
@@ -356,6 +386,7 @@ pub fn summarise(i: Inputs<'_>) -> Summary {
         tc_activations: d(c.tc_activations, s.tc_activations),
         errors,
         estimates,
+        error_checks: i.error_checks,
         until: i.until,
         total: Totals {
             counters: i.end.counters,
