@@ -184,6 +184,88 @@ fn a_resume_whose_until_log_is_gone_starts_a_new_one_that_ends_as_the_reference(
 }
 
 #[test]
+fn a_checkpoint_from_before_the_until_log_resumes_with_a_new_log() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = scratch("until-log-old-checkpoint");
+    let scene = scenes_dir().join("ihshg.toml");
+    let scene = scene.to_str().unwrap();
+    ok(&run(&dir, &args(scene, "reference", &["-q"])));
+    let out = dir.join("killed");
+    let mut child = spawn(
+        &dir,
+        &args(scene, "killed", &["--checkpoint-seconds", "0", "-q"]),
+    );
+    // Killed once a check is logged, so that the log on disk holds rows
+    // an old checkpoint knows nothing of.
+    let checkpoint = out.join("checkpoint.bin");
+    wait_for("a checkpoint after the first check", || {
+        edisks_run::run_file::read_run(&checkpoint)
+            .ok()
+            .and_then(|s| s.until_log)
+            .is_some_and(|m| m.checks >= 1)
+    });
+    send_signal(&child, "KILL");
+    let status = child.wait().unwrap();
+    assert_eq!(
+        status.signal(),
+        Some(9),
+        "ended before the kill: {status:?}"
+    );
+    // What a checkpoint of an earlier version holds: everything but the
+    // log's mark; and a row past the mark, which a resume that appended
+    // to the old log would keep.
+    let mark = forget_until_log_mark(&checkpoint);
+    let mut log = std::fs::OpenOptions::new()
+        .append(true)
+        .open(out.join("until.csv"))
+        .unwrap();
+    std::io::Write::write_all(&mut log, b"not,a,check\n").unwrap();
+    drop(log);
+    let line = ok(&run(&dir, &["--resume", "killed", "-q"]));
+    assert!(line.contains("(stopped by accuracy)"), "{line}");
+    // A new log: the header, then the reference's checks after the mark.
+    let reference = std::fs::read_to_string(dir.join("reference/until.csv")).unwrap();
+    let resumed = std::fs::read_to_string(out.join("until.csv")).unwrap();
+    let (head, rows) = resumed.split_once('\n').unwrap();
+    assert!(reference.starts_with(&format!("{head}\n")), "{head}");
+    assert!(!rows.is_empty(), "{resumed}");
+    assert_eq!(rows, &reference[mark.bytes as usize..]);
+    assert_eq!(
+        summary_without_wall_time(&dir.join("reference")),
+        summary_without_wall_time(&out)
+    );
+}
+
+/// Rewrites the run checkpoint at `path` without its `until_log` mark
+/// and returns the mark.
+fn forget_until_log_mark(path: &Path) -> edisks_run::until_log::UntilLogMark {
+    use edisks_run::run_file::{RunStateRef, encode_run_header, read_run, write_run};
+    let mut state = read_run(path).unwrap();
+    let mark = state.until_log.take().expect("the checkpoint has a mark");
+    let disks = std::mem::take(&mut state.engine.disks);
+    let last_collision = state.engine.last_collision.take();
+    let header = encode_run_header(&RunStateRef {
+        program_version: &state.program_version,
+        scene_path: &state.scene_path,
+        overrides: &state.overrides,
+        scene: &state.scene,
+        phase: state.phase,
+        production_start: state.production_start,
+        wall_seconds: state.wall_seconds,
+        production_wall_seconds: state.production_wall_seconds,
+        checkpoint_seconds: state.checkpoint_seconds,
+        engine: &state.engine,
+        observables: &state.observables,
+        stopped_by: state.stopped_by,
+        trajectory: state.trajectory,
+        until_log: None,
+    })
+    .unwrap();
+    write_run(path, &header, &disks, last_collision.as_deref()).unwrap();
+    mark
+}
+
+#[test]
 fn a_target_out_of_reach_stops_at_the_maximum_length() {
     let dir = scratch("until-length");
     let scene = scenes_dir().join("ihshg.toml");
