@@ -14,7 +14,9 @@ import statistics as st
 import sys
 
 LAMBDAS = {"0.0055": "181.8", "0.004": "250", "0.0015": "666.7"}
-# Estimates blocked in base blocks of observables.block = 16 samples.
+# Estimates blocked in base blocks of observables.block = 16 samples,
+# whose block sizes counted those base blocks in runs written before
+# summary.json had error_checks (samples since).
 PROFILE = {"a_max", "flatness_max", "flatness_at_h_amax", "packing_fraction_at_h_fmax"}
 PILOT_CPP = 40000
 
@@ -57,7 +59,7 @@ def predicted(pilot, runs):
         target = e["target"] / abs(e["value"])
         c = p["error"] / abs(p["value"]) * math.sqrt(pilot["collisions_per_particle"])
         by_error = max(by_error, (c / target) ** 2)
-        base = 16 if name in PROFILE else 1
+        base = 16 if name in PROFILE and "error_checks" not in pilot else 1
         by_blocks = max(by_blocks, 32 * p["block_size"] * base / tau_per_cpp)
     return by_error, by_blocks
 

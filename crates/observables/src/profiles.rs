@@ -209,12 +209,16 @@ impl Profiles {
         }
     }
 
-    /// Quantity `q` of layer `j` with its plateau flag.
+    /// Quantity `q` of layer `j` with its plateau flag. The blocking runs
+    /// over base blocks of `block` samples; the block size is given in
+    /// samples, as every other series gives it.
     fn assess_layer(&self, j: usize, q: Quantity) -> Assessment {
         let (values, ws) = self.linear(j);
         let w = &ws[q as usize];
         if w.iter().all(|x| x.is_finite()) {
-            Assessment::new(values[q as usize], self.blocks[j].assess(w))
+            let mut a = Assessment::new(values[q as usize], self.blocks[j].assess(w));
+            a.block_size *= self.block;
+            a
         } else {
             Assessment::unknown(values[q as usize])
         }
