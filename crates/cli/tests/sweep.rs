@@ -259,12 +259,30 @@ fn sweep_interrupt_resume_report_plot() {
             "{err} vs {want_err}"
         );
         assert_eq!(row[col("replicas")], "2");
+        // How many replicas' a_max errors are short of their plateau.
+        let short = m["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["dir"].as_str().unwrap().contains(&format!("-g{g}-")))
+            .filter(|p| {
+                let s = summary(&out.join(p["dir"].as_str().unwrap()));
+                s["error_checks"]["a_max"]["plateau_check"]
+                    .as_str()
+                    .unwrap()
+                    != "reached"
+            })
+            .count();
+        assert_eq!(row[col("a_max_no_plateau")], short.to_string());
     }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("## Phases and transition points"));
     // Two replicas per value: their differences test the error bars.
     assert!(md.contains("## Error bars against independent repeats"));
     assert!(md.contains("| A_max | 3 |"), "{md}");
+    // Each run's plateau test, by estimate: 3 values of 2 replicas.
+    assert!(md.contains("## Errors short of their plateau"), "{md}");
+    assert!(md.contains("| a_max | 6 | "), "{md}");
     assert!(
         md.contains("figs/fig01-amax-mu.png"),
         "links are relative to the report"

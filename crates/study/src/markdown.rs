@@ -6,6 +6,7 @@
 //! The report is a table of sections (`SECTIONS`), written in order; each
 //! section is one small function of the same inputs.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Component, Path, PathBuf};
 
@@ -69,7 +70,7 @@ struct Inputs<'a> {
 type Section = fn(&mut String, &Inputs);
 
 /// The report's sections, in order.
-const SECTIONS: [Section; 23] = [
+const SECTIONS: [Section; 24] = [
     header,
     study,
     phase_section,
@@ -92,6 +93,7 @@ const SECTIONS: [Section; 23] = [
     hole_readings,
     size_study,
     replica_coverage,
+    plateau_shortfalls,
     every_point,
 ];
 
@@ -1398,6 +1400,46 @@ fn replica_coverage(o: &mut String, x: &Inputs) {
          larger of the combined error and the replicas' spread, so they keep such \
          a point's error honest.\n"
     );
+}
+
+/// The blocked errors short of their plateau, by estimate, where the
+/// summaries record the plateau test (`error_checks`); nothing for runs
+/// written before they did.
+fn plateau_shortfalls(o: &mut String, x: &Inputs) {
+    // name -> (runs checked, the Λ of those short of it)
+    let mut by_name: BTreeMap<&String, (usize, Vec<f64>)> = BTreeMap::new();
+    for g in &x.data.groups {
+        for r in &g.runs {
+            for name in r.checked_errors() {
+                let e = by_name.entry(name).or_default();
+                e.0 += 1;
+                if r.plateau_reached(name) == Some(false) {
+                    e.1.push(g.lambda);
+                }
+            }
+        }
+    }
+    if by_name.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        o,
+        "## Errors short of their plateau\n\n\
+         Each run's block-averaged errors with the plateau test of the stop rule \
+         (`error_checks` in summary.json; docs/accuracy.md, part 4): where the \
+         blocking curve has not levelled off at the block size read, the quoted \
+         error is a lower bound (merged over replicas, an error takes their \
+         spread where that is larger).\n\n\
+         | estimate | runs | short of plateau | at Λ |\n\
+         |---|---|---|---|"
+    );
+    for (name, (runs, mut at)) in by_name {
+        let short = at.len();
+        at.dedup();
+        let at: Vec<String> = at.iter().map(|l| format!("{l:.1}")).collect();
+        let _ = writeln!(o, "| {name} | {runs} | {short} | {} |", at.join(", "));
+    }
+    o.push('\n');
 }
 
 fn every_point(o: &mut String, x: &Inputs) {

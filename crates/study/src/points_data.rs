@@ -35,6 +35,22 @@ impl Run {
     pub fn scalar(&self, key: Key) -> Option<(f64, f64)> {
         self.scalars.get(key.name().as_ref()).copied()
     }
+
+    /// Whether the blocked error of `name` reached its plateau (None where
+    /// summary.json records no check of it: not a blocked error, or a run
+    /// written before `error_checks`).
+    pub fn plateau_reached(&self, name: &str) -> Option<bool> {
+        let check = self.summary["error_checks"][name]["plateau_check"].as_str()?;
+        Some(check == "reached")
+    }
+
+    /// The names whose plateau test summary.json records.
+    pub fn checked_errors(&self) -> impl Iterator<Item = &String> {
+        self.summary["error_checks"]
+            .as_object()
+            .into_iter()
+            .flat_map(|m| m.keys())
+    }
 }
 
 /// The runs of one parameter value (one combination of a grid's values).
@@ -67,6 +83,17 @@ impl Group {
             error: f64::NAN,
             count: 0,
         })
+    }
+
+    /// How many of the replicas quote an error of `name` that has not
+    /// reached its plateau, a lower bound (None where none records a check).
+    pub fn without_plateau(&self, name: &str) -> Option<usize> {
+        let checks: Vec<bool> = self
+            .runs
+            .iter()
+            .filter_map(|r| r.plateau_reached(name))
+            .collect();
+        (!checks.is_empty()).then(|| checks.iter().filter(|reached| !**reached).count())
     }
 
     /// The first replica (figures of one run draw this one).

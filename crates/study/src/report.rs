@@ -175,14 +175,24 @@ fn csv_field(s: &str) -> String {
 
 /// sweep.csv: one column per swept parameter (`<param>`; in a grid one per
 /// axis, in the axes' order), `lambda, phase, replicas`, then `key,
-/// key_err` for every scalar of any point (empty where unknown). Phase is
-/// `?` for a sweep the paper's rule does not classify (a grid, strings).
+/// key_err` for every scalar of any point (empty where unknown), and
+/// `key_no_plateau` after those whose summaries record the plateau test
+/// (`error_checks`): how many replicas quote an error still short of its
+/// plateau, a lower bound. Phase is `?` for a sweep the paper's rule does
+/// not classify (a grid, strings).
 pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
     let keys: BTreeSet<&String> = data
         .groups
         .iter()
         .flat_map(|g| g.merged.keys())
         .filter(|k| **k != Key::Lambda.name())
+        .collect();
+    // Old summaries have no checks: their sweep.csv keeps its columns.
+    let checked: BTreeSet<&String> = data
+        .groups
+        .iter()
+        .flat_map(|g| &g.runs)
+        .flat_map(|r| r.checked_errors())
         .collect();
     let params: Vec<String> = data
         .manifest
@@ -194,6 +204,9 @@ pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
     let mut s = format!("{},lambda,phase,replicas", params.join(","));
     for k in &keys {
         let _ = write!(s, ",{k},{k}_err");
+        if checked.contains(k) {
+            let _ = write!(s, ",{k}_no_plateau");
+        }
     }
     s.push('\n');
     for (g, p) in data.groups.iter().zip(&phases.phase) {
@@ -214,8 +227,37 @@ pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
         for k in &keys {
             let m = g.get_named(k);
             let _ = write!(s, ",{},{}", cell(m.mean), cell(m.error));
+            if checked.contains(k) {
+                s.push(',');
+                if let Some(n) = g.without_plateau(k) {
+                    let _ = write!(s, "{n}");
+                }
+            }
         }
         s.push('\n');
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sweep_csv;
+    use crate::{phases, points_data};
+    use std::path::Path;
+
+    #[test]
+    fn a_study_from_before_error_checks_keeps_its_sweep_csv() {
+        // Its summaries record no plateau tests: no `_no_plateau` columns,
+        // and the committed table comes back byte for byte.
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/paper-100k");
+        let data = points_data::load(&dir).unwrap();
+        assert!(
+            data.groups
+                .iter()
+                .all(|g| g.without_plateau("a_max").is_none())
+        );
+        let csv = sweep_csv(&data, &phases::classify(&data));
+        assert!(!csv.lines().next().unwrap().contains("_no_plateau"));
+        assert_eq!(csv, std::fs::read_to_string(dir.join("sweep.csv")).unwrap());
+    }
 }
