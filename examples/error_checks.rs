@@ -7,11 +7,13 @@
 //! ```
 //!
 //! Prints CSV: `run,name,value,error,plateau_check,block_size,blocks`, one
-//! row per estimate of RUN_DIR/summary.json that the stop rule could name.
-//! A sweep's points keep their final checkpoint; data/paper-100k does not.
+//! row per name the stop rule could name in that run's scene, as the
+//! summary's `error_checks` takes them. A sweep's points keep their final
+//! checkpoint; data/paper-100k does not.
 
 use std::path::Path;
 
+use edisks::observables::Observables;
 use edisks::run::run_file::read_run;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -23,15 +25,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for dir in &dirs {
         let dir = Path::new(dir);
         let state = read_run(&dir.join("checkpoint.bin"))?;
-        let summary: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(dir.join("summary.json"))?)?;
-        let mut names: Vec<&String> = summary["errors"]
-            .as_object()
-            .into_iter()
-            .chain(summary["estimates"].as_object())
-            .flat_map(|m| m.keys())
-            .collect();
-        names.sort();
+        let info = state.scene.scene.resolve()?.info();
+        let mut names = Observables::assessable(&state.scene.observables, &info);
+        names.sort_unstable();
         let run = dir.file_name().map_or_else(
             || dir.display().to_string(),
             |n| n.to_string_lossy().into_owned(),

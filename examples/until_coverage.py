@@ -15,8 +15,7 @@ import sys
 
 LAMBDAS = {"0.0055": "181.8", "0.004": "250", "0.0015": "666.7"}
 # Estimates blocked in base blocks of observables.block = 16 samples,
-# whose block sizes counted those base blocks in runs written before
-# summary.json had error_checks (samples since).
+# whose block sizes counted those base blocks before commit d6cdfa9.
 PROFILE = {"a_max", "flatness_max", "flatness_at_h_amax", "packing_fraction_at_h_fmax"}
 PILOT_CPP = 40000
 
@@ -59,9 +58,21 @@ def predicted(pilot, runs):
         target = e["target"] / abs(e["value"])
         c = p["error"] / abs(p["value"]) * math.sqrt(pilot["collisions_per_particle"])
         by_error = max(by_error, (c / target) ** 2)
-        base = 16 if name in PROFILE and "error_checks" not in pilot else 1
-        by_blocks = max(by_blocks, 32 * p["block_size"] * base / tau_per_cpp)
+        by_blocks = max(by_blocks, 32 * samples_per_block(pilot, name, p) / tau_per_cpp)
     return by_error, by_blocks
+
+
+def samples_per_block(pilot, name, p):
+    """The block size in samples. Profile estimates gave it in base blocks
+    of 16 before d6cdfa9; the length the blocks cover tells which: at least
+    half the production's samples in samples, about a sixteenth in base
+    blocks."""
+    if name not in PROFILE:
+        return p["block_size"]
+    interval = pilot["scene"]["run"]["sample_interval"]
+    samples = (pilot["sim_time"] - pilot["production"]["start_time"]) / interval
+    covered = p["block_size"] * p["blocks"]
+    return p["block_size"] * (16 if covered < samples / 4 else 1)
 
 
 def main():

@@ -79,7 +79,8 @@ fn a_run_writes_summary_tables_snapshot_and_state() {
     );
     assert_eq!(s["total"]["collisions"], 6600);
     assert_eq!(s["seed"], 7);
-    // Every blocked error has its plateau test beside it, and only those.
+    // Blocked errors have their plateau test beside them, and only those
+    // (a finished run has samples, so never `no_samples`).
     let checks = s["error_checks"].as_object().expect("error_checks");
     assert!(
         checks.contains_key("a_max") && checks.contains_key("mu"),

@@ -457,7 +457,7 @@ fn every_assessable_name_is_reported_with_the_summary_value_and_error() {
         assert_eq!(a.value.to_bits(), e.value.to_bits(), "{name}");
         assert_eq!(a.error.to_bits(), e.error.to_bits(), "{name}");
         // Regression: the profiles' block sizes counted base blocks of
-        // `profiles.block` samples. Every block size counts samples.
+        // `observables.block` samples. Every block size counts samples.
         let (samples, base) = (300, spec.block);
         assert!(a.blocks > 0, "{name}: no blocks");
         assert!(

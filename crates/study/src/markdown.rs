@@ -6,7 +6,7 @@
 //! The report is a table of sections (`SECTIONS`), written in order; each
 //! section is one small function of the same inputs.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Component, Path, PathBuf};
 
@@ -1406,22 +1406,9 @@ fn replica_coverage(o: &mut String, x: &Inputs) {
 /// summaries record the plateau test (`error_checks`); nothing for runs
 /// written before they did.
 fn plateau_shortfalls(o: &mut String, x: &Inputs) {
-    // name -> (runs checked, the Λ of those short of it)
-    let mut by_name: BTreeMap<&String, (usize, Vec<f64>)> = BTreeMap::new();
-    for g in &x.data.groups {
-        for r in &g.runs {
-            for name in r.checked_errors() {
-                let e = by_name.entry(name).or_default();
-                e.0 += 1;
-                if r.plateau_reached(name) == Some(false) {
-                    e.1.push(g.lambda);
-                }
-            }
-        }
-    }
-    if by_name.is_empty() {
+    let Some((at, rows)) = shortfalls(&x.data.groups) else {
         return;
-    }
+    };
     let _ = writeln!(
         o,
         "## Errors short of their plateau\n\n\
@@ -1430,16 +1417,73 @@ fn plateau_shortfalls(o: &mut String, x: &Inputs) {
          blocking curve has not levelled off at the block size read, the quoted \
          error is a lower bound (merged over replicas, an error takes their \
          spread where that is larger).\n\n\
-         | estimate | runs | short of plateau | at Λ |\n\
+         | estimate | runs | short of plateau | at {at} |\n\
          |---|---|---|---|"
     );
-    for (name, (runs, mut at)) in by_name {
-        let short = at.len();
-        at.dedup();
-        let at: Vec<String> = at.iter().map(|l| format!("{l:.1}")).collect();
-        let _ = writeln!(o, "| {name} | {runs} | {short} | {} |", at.join(", "));
+    for (name, s) in rows {
+        let _ = writeln!(
+            o,
+            "| {name} | {} | {} | {} |",
+            s.runs,
+            s.short,
+            s.at.join(", ")
+        );
     }
     o.push('\n');
+}
+
+/// One estimate's plateau tests over a sweep.
+#[derive(Default)]
+struct Shortfall {
+    /// Runs whose summary records the test.
+    runs: usize,
+    /// Of those, the runs short of the plateau.
+    short: usize,
+    /// The points with a run short of it.
+    at: Vec<String>,
+}
+
+/// Each recorded name's plateau tests, and what names the points (Λ, or
+/// the swept value where Λ does not tell them apart). None where no
+/// summary records a check.
+fn shortfalls(groups: &[Group]) -> Option<(&'static str, BTreeMap<&String, Shortfall>)> {
+    let mut rows: BTreeMap<&String, Shortfall> = groups
+        .iter()
+        .flat_map(|g| &g.runs)
+        .flat_map(|r| r.checked_errors())
+        .map(|name| (name, Shortfall::default()))
+        .collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let lambdas: Vec<String> = groups.iter().map(|g| format!("{:.1}", g.lambda)).collect();
+    let by_lambda = lambdas.iter().collect::<BTreeSet<_>>().len() == lambdas.len();
+    for (g, lambda) in groups.iter().zip(&lambdas) {
+        for (name, row) in rows.iter_mut() {
+            let checks: Vec<bool> = g
+                .runs
+                .iter()
+                .filter_map(|r| r.plateau_reached(name))
+                .collect();
+            let short = checks.iter().filter(|reached| !**reached).count();
+            row.runs += checks.len();
+            row.short += short;
+            if short > 0 {
+                row.at.push(if by_lambda {
+                    lambda.clone()
+                } else {
+                    let v: Vec<String> = g
+                        .point_value
+                        .values()
+                        .iter()
+                        .map(|v| v.to_string())
+                        .collect();
+                    v.join(" × ")
+                });
+            }
+        }
+    }
+    Some((if by_lambda { "Λ" } else { "value" }, rows))
 }
 
 fn every_point(o: &mut String, x: &Inputs) {
@@ -1630,6 +1674,36 @@ mod tests {
             relative(Path::new("runs/x"), Path::new("docs/f/a.png")),
             PathBuf::from("../../docs/f/a.png")
         );
+    }
+
+    #[test]
+    fn shortfalls_name_the_points_short_of_their_plateau() {
+        let run = |replica, check: &str| {
+            let s = format!(r#"{{"error_checks": {{"a_max": {{"plateau_check": "{check}"}}}}}}"#);
+            Run::for_test(
+                replica,
+                serde_json::from_str(&s).unwrap(),
+                Default::default(),
+            )
+        };
+        let old = || Run::for_test(0, serde_json::Value::Null, Default::default());
+        assert!(shortfalls(&[Group::for_test(250.0, vec![old()])]).is_none());
+        let groups = [
+            Group::for_test(250.0, vec![run(0, "reached"), run(1, "too_few_blocks")]),
+            Group::for_test(400.0, vec![run(0, "reached"), old()]),
+            Group::for_test(476.2, vec![run(0, "still_growing")]),
+        ];
+        let (at, rows) = shortfalls(&groups).unwrap();
+        let a = &rows[&"a_max".to_string()];
+        assert_eq!((at, a.runs, a.short), ("Λ", 4, 2));
+        assert_eq!(a.at, ["250.0", "476.2"]);
+        // Points of one Λ (a sweep of another number) go by their value.
+        let groups = [
+            Group::for_test(250.0, vec![run(0, "still_growing")]),
+            Group::for_test(250.0, vec![run(0, "reached")]),
+        ];
+        let (at, rows) = shortfalls(&groups).unwrap();
+        assert_eq!((at, rows[&"a_max".to_string()].at.len()), ("value", 1));
     }
 
     #[test]

@@ -393,9 +393,7 @@ mod tests {
 
     #[test]
     fn replicas_are_read_alone_and_their_disagreement_shows() {
-        use crate::manifest::{Entry, Status};
         use crate::points_data::Run;
-        use crate::sweep_plan::Point;
         // Two replicas at one Λ: f(H_fmax) 20 ± 1 and 5 ± 1, both with a
         // C(R) minimum inside the range: LFP and CP. Merged they would be
         // one point; alone they differ.
@@ -408,37 +406,9 @@ mod tests {
             .into_iter()
             .map(|(k, v)| (k.name().into_owned(), v))
             .collect();
-            Run {
-                entry: Entry {
-                    point: Point {
-                        name: format!("p{replica}"),
-                        index: 0,
-                        value: crate::sweep_plan::PointValue::One(
-                            crate::sweep_spec::SweepValue::Number(0.004),
-                        ),
-                        replica,
-                        seed: 1,
-                        overrides: Vec::new(),
-                    },
-                    dir: String::new(),
-                    status: Status::Done,
-                    exit_code: Some(0),
-                    wall_seconds: None,
-                },
-                dir: std::path::PathBuf::new(),
-                summary: serde_json::Value::Null,
-                scalars,
-            }
+            Run::for_test(replica, serde_json::Value::Null, scalars)
         };
-        let g = Group {
-            value: 0.004,
-            point_value: crate::sweep_plan::PointValue::One(crate::sweep_spec::SweepValue::Number(
-                0.004,
-            )),
-            lambda: 250.0,
-            runs: vec![run(20.0, 0), run(5.0, 1)],
-            merged: Default::default(),
-        };
+        let g = Group::for_test(250.0, vec![run(20.0, 0), run(5.0, 1)]);
         assert_eq!(replica_phases(&g), [Some(Phase::Lfp), Some(Phase::Cp)]);
     }
 }

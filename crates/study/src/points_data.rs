@@ -36,20 +36,20 @@ impl Run {
         self.scalars.get(key.name().as_ref()).copied()
     }
 
-    /// Whether the blocked error of `name` reached its plateau (None where
-    /// summary.json records no check of it: not a blocked error, or a run
-    /// written before `error_checks`).
-    pub fn plateau_reached(&self, name: &str) -> Option<bool> {
-        let check = self.summary["error_checks"][name]["plateau_check"].as_str()?;
-        Some(check == "reached")
-    }
-
     /// The names whose plateau test summary.json records.
     pub fn checked_errors(&self) -> impl Iterator<Item = &String> {
         self.summary["error_checks"]
             .as_object()
             .into_iter()
             .flat_map(|m| m.keys())
+    }
+
+    /// Whether the blocked error of `name` reached its plateau (None where
+    /// summary.json records no check of it: not a blocked error, or a run
+    /// written before `error_checks`).
+    pub fn plateau_reached(&self, name: &str) -> Option<bool> {
+        let check = self.summary["error_checks"][name]["plateau_check"].as_str()?;
+        Some(check == "reached")
     }
 }
 
@@ -87,7 +87,7 @@ impl Group {
 
     /// How many of the replicas quote an error of `name` that has not
     /// reached its plateau, a lower bound (None where none records a check).
-    pub fn without_plateau(&self, name: &str) -> Option<usize> {
+    pub fn short_of_plateau(&self, name: &str) -> Option<usize> {
         let checks: Vec<bool> = self
             .runs
             .iter()
@@ -99,6 +99,55 @@ impl Group {
     /// The first replica (figures of one run draw this one).
     pub fn first(&self) -> &Run {
         &self.runs[0]
+    }
+}
+
+#[cfg(test)]
+impl Run {
+    /// Replica `replica` of a point at g = 0.004 with only `summary` and
+    /// `scalars`, for the tests of what reads runs.
+    pub(crate) fn for_test(
+        replica: u32,
+        summary: Value,
+        scalars: BTreeMap<String, (f64, f64)>,
+    ) -> Run {
+        use crate::manifest::Status;
+        use crate::sweep_plan::Point;
+        use crate::sweep_spec::SweepValue;
+        Run {
+            entry: Entry {
+                point: Point {
+                    name: format!("p{replica}"),
+                    index: 0,
+                    value: PointValue::One(SweepValue::Number(0.004)),
+                    replica,
+                    seed: 1,
+                    overrides: Vec::new(),
+                },
+                dir: String::new(),
+                status: Status::Done,
+                exit_code: Some(0),
+                wall_seconds: None,
+            },
+            dir: PathBuf::new(),
+            summary,
+            scalars,
+        }
+    }
+}
+
+#[cfg(test)]
+impl Group {
+    /// The runs `runs` at `lambda` (value g = 1/lambda), unmerged.
+    pub(crate) fn for_test(lambda: f64, runs: Vec<Run>) -> Group {
+        use crate::sweep_spec::SweepValue;
+        Group {
+            value: 1.0 / lambda,
+            point_value: PointValue::One(SweepValue::Number(1.0 / lambda)),
+            lambda,
+            runs,
+            merged: BTreeMap::new(),
+        }
     }
 }
 
@@ -502,6 +551,31 @@ mod tests {
         assert!(!reaches_half_width(&centres(50, 1.0), 200.0));
         assert!(!reaches_half_width(&centres(100, 1.0), 200.6));
         assert!(!reaches_half_width(&[0.0], 200.0));
+    }
+
+    #[test]
+    fn short_of_plateau_counts_the_replicas_whose_check_failed() {
+        use super::{Group, Run};
+        let run = |replica, checks: &str| {
+            let summary = serde_json::from_str(checks).unwrap();
+            Run::for_test(replica, summary, Default::default())
+        };
+        let reached = r#"{"error_checks": {"a_max": {"plateau_check": "reached"}}}"#;
+        let growing = r#"{"error_checks": {"a_max": {"plateau_check": "still_growing"}}}"#;
+        let g = Group::for_test(250.0, vec![run(0, reached), run(1, growing)]);
+        assert_eq!(g.short_of_plateau("a_max"), Some(1));
+        assert_eq!(g.short_of_plateau("mu"), None, "not recorded");
+        let g = Group::for_test(250.0, vec![run(0, reached), run(1, reached)]);
+        assert_eq!(g.short_of_plateau("a_max"), Some(0));
+        let g = Group::for_test(250.0, vec![run(0, "{}"), run(1, growing)]);
+        assert_eq!(
+            g.short_of_plateau("a_max"),
+            Some(1),
+            "one replica records it"
+        );
+        let names: Vec<&String> = g.runs[1].checked_errors().collect();
+        assert_eq!(names, ["a_max"]);
+        assert_eq!(g.runs[0].checked_errors().count(), 0);
     }
 
     #[test]

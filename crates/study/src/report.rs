@@ -229,7 +229,7 @@ pub fn sweep_csv(data: &SweepData, phases: &Phases) -> String {
             let _ = write!(s, ",{},{}", cell(m.mean), cell(m.error));
             if checked.contains(k) {
                 s.push(',');
-                if let Some(n) = g.without_plateau(k) {
+                if let Some(n) = g.short_of_plateau(k) {
                     let _ = write!(s, "{n}");
                 }
             }
@@ -254,7 +254,7 @@ mod tests {
         assert!(
             data.groups
                 .iter()
-                .all(|g| g.without_plateau("a_max").is_none())
+                .all(|g| g.short_of_plateau("a_max").is_none())
         );
         let csv = sweep_csv(&data, &phases::classify(&data));
         assert!(!csv.lines().next().unwrap().contains("_no_plateau"));
