@@ -233,13 +233,16 @@ fn sweep_interrupt_resume_report_plot() {
     assert!((lambdas[0] - 25.0).abs() < 1e-9 && (lambdas[1] - 250.0).abs() < 1e-9);
     let m = manifest(&out);
     for (row, g) in rows.iter().zip(["0.04", "0.004", "0.0015"]) {
-        let reps: Vec<(f64, f64)> = m["points"]
+        let summaries: Vec<serde_json::Value> = m["points"]
             .as_array()
             .unwrap()
             .iter()
             .filter(|p| p["dir"].as_str().unwrap().contains(&format!("-g{g}-")))
-            .map(|p| {
-                let s = summary(&out.join(p["dir"].as_str().unwrap()));
+            .map(|p| summary(&out.join(p["dir"].as_str().unwrap())))
+            .collect();
+        let reps: Vec<(f64, f64)> = summaries
+            .iter()
+            .map(|s| {
                 let e = &s["estimates"]["a_max"];
                 (e["value"].as_f64().unwrap(), e["error"].as_f64().unwrap())
             })
@@ -260,13 +263,9 @@ fn sweep_interrupt_resume_report_plot() {
         );
         assert_eq!(row[col("replicas")], "2");
         // How many replicas' a_max errors are short of their plateau.
-        let short = m["points"]
-            .as_array()
-            .unwrap()
+        let short = summaries
             .iter()
-            .filter(|p| p["dir"].as_str().unwrap().contains(&format!("-g{g}-")))
-            .filter(|p| {
-                let s = summary(&out.join(p["dir"].as_str().unwrap()));
+            .filter(|s| {
                 s["error_checks"]["a_max"]["plateau_check"]
                     .as_str()
                     .unwrap()

@@ -172,11 +172,8 @@ fn a_resume_whose_until_log_is_gone_starts_a_new_one_that_ends_as_the_reference(
     assert!(line.contains("(stopped by accuracy)"), "{line}");
     // The log (a diagnostic) starts again at the resume: a header, then the
     // reference's checks from there on, the same bytes.
-    let reference = std::fs::read_to_string(dir.join("reference/until.csv")).unwrap();
-    let resumed = std::fs::read_to_string(out.join("until.csv")).unwrap();
-    let (head, rows) = resumed.split_once('\n').unwrap();
-    assert!(reference.starts_with(&format!("{head}\n")), "{head}");
-    assert!(!rows.is_empty() && reference.ends_with(rows), "{resumed}");
+    let (reference, rows) = new_log_rows(&dir.join("reference"), &out);
+    assert!(reference.ends_with(&rows), "{rows}");
     assert_eq!(
         summary_without_wall_time(&dir.join("reference")),
         summary_without_wall_time(&out)
@@ -185,32 +182,24 @@ fn a_resume_whose_until_log_is_gone_starts_a_new_one_that_ends_as_the_reference(
 
 #[test]
 fn a_checkpoint_from_before_the_until_log_resumes_with_a_new_log() {
-    use std::os::unix::process::ExitStatusExt;
     let dir = scratch("until-log-old-checkpoint");
     let scene = scenes_dir().join("ihshg.toml");
     let scene = scene.to_str().unwrap();
     ok(&run(&dir, &args(scene, "reference", &["-q"])));
     let out = dir.join("killed");
-    let mut child = spawn(
+    let child = spawn(
         &dir,
         &args(scene, "killed", &["--checkpoint-seconds", "0", "-q"]),
     );
     // Killed once a check is logged, so that the log on disk holds rows
     // an old checkpoint knows nothing of.
     let checkpoint = out.join("checkpoint.bin");
-    wait_for("a checkpoint after the first check", || {
+    kill_when(child, "a checkpoint after the first check", || {
         edisks_run::run_file::read_run(&checkpoint)
             .ok()
             .and_then(|s| s.until_log)
             .is_some_and(|m| m.checks >= 1)
     });
-    send_signal(&child, "KILL");
-    let status = child.wait().unwrap();
-    assert_eq!(
-        status.signal(),
-        Some(9),
-        "ended before the kill: {status:?}"
-    );
     // What a checkpoint of an earlier version holds: everything but the
     // log's mark; and a row past the mark, which a resume that appended
     // to the old log would keep.
@@ -224,16 +213,23 @@ fn a_checkpoint_from_before_the_until_log_resumes_with_a_new_log() {
     let line = ok(&run(&dir, &["--resume", "killed", "-q"]));
     assert!(line.contains("(stopped by accuracy)"), "{line}");
     // A new log: the header, then the reference's checks after the mark.
-    let reference = std::fs::read_to_string(dir.join("reference/until.csv")).unwrap();
-    let resumed = std::fs::read_to_string(out.join("until.csv")).unwrap();
-    let (head, rows) = resumed.split_once('\n').unwrap();
-    assert!(reference.starts_with(&format!("{head}\n")), "{head}");
-    assert!(!rows.is_empty(), "{resumed}");
+    let (reference, rows) = new_log_rows(&dir.join("reference"), &out);
     assert_eq!(rows, &reference[mark.bytes as usize..]);
     assert_eq!(
         summary_without_wall_time(&dir.join("reference")),
         summary_without_wall_time(&out)
     );
+}
+
+/// The until.csv of `reference` and the rows of the new log `out` started
+/// (after its header, which must be the reference's; at least one row).
+fn new_log_rows(reference: &Path, out: &Path) -> (String, String) {
+    let reference = std::fs::read_to_string(reference.join("until.csv")).unwrap();
+    let resumed = std::fs::read_to_string(out.join("until.csv")).unwrap();
+    let (head, rows) = resumed.split_once('\n').unwrap();
+    assert!(reference.starts_with(&format!("{head}\n")), "{head}");
+    assert!(!rows.is_empty(), "{resumed}");
+    (reference, rows.to_string())
 }
 
 /// Rewrites the run checkpoint at `path` without its `until_log` mark

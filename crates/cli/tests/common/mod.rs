@@ -125,11 +125,17 @@ pub fn checkpoint_phase(dir: &Path) -> Option<String> {
 
 /// Waits for the run `child` writing into `out` to checkpoint in
 /// production, then SIGKILLs it and checks the kill, not its end, stopped it.
-pub fn kill_in_production(mut child: Child, out: &Path) {
-    use std::os::unix::process::ExitStatusExt;
-    wait_for("a production checkpoint", || {
+pub fn kill_in_production(child: Child, out: &Path) {
+    kill_when(child, "a production checkpoint", || {
         checkpoint_phase(out).as_deref() == Some("production")
     });
+}
+
+/// Waits for `ready` (named `what`), then SIGKILLs `child` and checks the
+/// kill, not its end, stopped it.
+pub fn kill_when(mut child: Child, what: &str, ready: impl FnMut() -> bool) {
+    use std::os::unix::process::ExitStatusExt;
+    wait_for(what, ready);
     send_signal(&child, "KILL");
     let status = child.wait().unwrap();
     assert_eq!(
